@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+# C is needed by Debian's VTK config (its MPI dependency); see cmake/S4DDependencies.cmake.
+project(sloper4d_studio VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Annotation and review studio for scene-aware 4D human capture")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(S4D_BUILD_GUI "Build the Qt/VTK widgets and the studio executable" ON)
+option(S4D_BUILD_TESTS "Build the test suite" ON)
+option(S4D_BUILD_BENCH "Build the benchmarks (tests/bench)" ON)
+option(S4D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+if(S4D_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(S4DDependencies)
+include(S4DModules)
+
+# Where the shared, read-only test data lives (beside the checkout).
+get_filename_component(S4D_SHARED_TESTDATA "${CMAKE_SOURCE_DIR}/../shared/testdata" ABSOLUTE)
+
+add_subdirectory(core)
+if(S4D_BUILD_GUI)
+  add_subdirectory(widgets)
+  add_subdirectory(plugins)
+  add_subdirectory(app)
+endif()
+if(S4D_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

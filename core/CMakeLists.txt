@@ -1,0 +1,23 @@
+# The Qt-free, VTK-free core: one static library per folder (see cmake/S4DModules.cmake).
+# Order follows the dependency rule: a module depends only on modules above it.
+configure_file(${CMAKE_SOURCE_DIR}/core/base/version.h.in ${CMAKE_BINARY_DIR}/generated/core/base/version.h)
+
+s4d_core_module(base DEPENDS Threads::Threads)
+s4d_core_module(model DEPENDS s4d_base Eigen3::Eigen)
+s4d_core_module(pickle DEPENDS s4d_base)                      # Python pickle subset
+s4d_core_module(npz DEPENDS s4d_base ZLIB::ZLIB)              # numpy .npy/.npz
+s4d_core_module(pointcloud DEPENDS s4d_model)                 # PCD, PLY, frame folders, LOD
+s4d_core_module(formats DEPENDS s4d_model nlohmann_json::nlohmann_json)  # trajectories, BVH, COCO, MOT
+s4d_core_module(labels DEPENDS s4d_pickle s4d_model nlohmann_json::nlohmann_json)  # SLOPER4D labels, dataset_params
+s4d_core_module(video DEPENDS s4d_model PkgConfig::FFMPEG)    # FFmpeg decode/seek/encode
+s4d_core_module(body DEPENDS s4d_npz s4d_model)               # SMPL model, LBS, procedural body
+s4d_core_module(project DEPENDS s4d_base SQLite::SQLite3)     # SQLite project store, commands, undo
+s4d_core_module(sequence DEPENDS s4d_pointcloud s4d_formats s4d_labels s4d_video s4d_body s4d_npz)
+s4d_core_module(points DEPENDS s4d_model pcl_common pcl_kdtree pcl_search pcl_filters
+                pcl_sample_consensus pcl_segmentation)        # PCL-backed point algorithms
+s4d_core_module(synth DEPENDS s4d_body s4d_pointcloud s4d_video s4d_labels s4d_formats s4d_npz
+                opencv_core opencv_imgproc)                   # synthetic capture generator
+s4d_core_module(commands DEPENDS s4d_sequence s4d_synth s4d_project)  # headless commands (no Qt)
+
+add_library(sloper4d_core INTERFACE)
+target_link_libraries(sloper4d_core INTERFACE s4d_commands s4d_points)

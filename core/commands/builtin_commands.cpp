@@ -1,0 +1,15 @@
+#include "core/commands/builtin_commands.h"
+
+#include "core/commands/command.h"
+
+namespace s4d::cli {
+
+void registerBuiltinCommands() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  // One line per command file; keep them in the order `help` lists them.
+  registerInfoCommand();
+}
+
+}  // namespace s4d::cli

@@ -1,0 +1,8 @@
+#pragma once
+// The register function of each built-in command (one per cmd_*.cpp file).
+
+namespace s4d::cli {
+
+void registerInfoCommand();
+
+}  // namespace s4d::cli

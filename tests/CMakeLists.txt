@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+add_library(s4d_testsupport STATIC support/test_support.cpp)
+target_include_directories(s4d_testsupport PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(s4d_testsupport PRIVATE
+  S4D_TESTDATA_DIR="${S4D_SHARED_TESTDATA}"
+  S4D_TEST_TMP_DIR="${CMAKE_BINARY_DIR}/test-tmp"
+  S4D_PYTHON="/usr/bin/python3")
+# Tests see the same locations.
+target_compile_definitions(s4d_testsupport PUBLIC
+  S4D_TESTDATA_DIR="${S4D_SHARED_TESTDATA}"
+  S4D_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  S4D_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# One test executable per core module: tests/core/<module>/*.cpp.
+foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body project sequence
+                    points synth commands)
+  s4d_gtest(${_m} DEPENDS s4d_${_m})
+endforeach()
+
+if(S4D_BUILD_GUI)
+  add_subdirectory(widgets)
+  add_subdirectory(app)
+endif()
+if(S4D_BUILD_BENCH AND benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
