@@ -1,0 +1,41 @@
+#pragma once
+// Well-known annotation kinds and the JSON shape of their values, so features built on the
+// project agree on names. Keys are free text chosen by the feature (documented here).
+// Add a kind here when you add a feature; readers must ignore members they do not know.
+
+namespace s4d::annotation_kinds {
+
+// --- annotations table: (kind, key) -> value
+// key "<stream>/<index>" (stream = lidar | mocap | rgb): {"time": seconds, "source":
+// "auto"|"manual"}
+inline constexpr const char* kSyncPeak = "sync.peak";
+// key = stream: {"offset": s, "scale": 1.0, "reference": "lidar"}  t_ref = scale*t + offset
+inline constexpr const char* kClockModel = "sync.clock";
+// key "camera": {"fx","fy","cx","cy","width","height","dist": [k1,k2,p1,p2,k3]}
+inline constexpr const char* kIntrinsics = "calib.intrinsics";
+// key "lidar2cam": {"matrix": 16 numbers, row-major 4x4}
+inline constexpr const char* kExtrinsics = "calib.extrinsics";
+// key "ground": {"normal": [nx,ny,nz], "d": offset} (n . p + d = 0, world frame)
+inline constexpr const char* kGroundPlane = "calib.ground";
+// key "R_WI": {"matrix": 9 numbers, row-major 3x3}
+inline constexpr const char* kImuToWorld = "calib.imu_world";
+// key = id: {"frame": rgb frame, "pixel": [u, v], "point": [x, y, z]}
+inline constexpr const char* kCorrespondence = "calib.correspondence";
+// key = id: {"first": frame, "last": frame, "label": text}
+inline constexpr const char* kSegment = "fit.segment";
+// key = segment id: {"state": "pending"|"accepted"|"rejected", "metrics": {...}}
+inline constexpr const char* kFitResult = "fit.result";
+// key = id: {"frame": lidar frame, "label": text}
+inline constexpr const char* kBookmark = "review.bookmark";
+// key = id: {"frame": f, "problem": text, "state": "open"|"done"}
+inline constexpr const char* kReviewItem = "review.item";
+
+// --- frame_items table: (kind, track, frame) -> value
+// {"box": [x1, y1, x2, y2], "conf": c, "source": "detector"|"manual"}
+inline constexpr const char* kTrackBox = "track.box";
+// {"keypoints": 17 x [x, y, conf]}
+inline constexpr const char* kKeypointEdit = "track.keypoints";
+// {"removed": [point indices], "added": [[x, y, z], ...]} for track 0 = the performer
+inline constexpr const char* kHumanPointEdit = "human.points";
+
+}  // namespace s4d::annotation_kinds
