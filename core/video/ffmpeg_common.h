@@ -14,6 +14,8 @@ extern "C" {
 #include <memory>
 #include <string>
 
+#include "core/base/log.h"
+
 namespace s4d::ff {
 
 inline std::string errorText(int code) {
@@ -54,6 +56,24 @@ inline FramePtr makeFrame() {
 // The timestamp a decoded frame carries: its packet's pts, else FFmpeg's best guess.
 inline std::int64_t frameTimestamp(const AVFrame* f) {
   return f->pts != AV_NOPTS_VALUE ? f->pts : f->best_effort_timestamp;
+}
+
+// FFmpeg's own messages go to our log at debug level (once per process): this module
+// reports every problem that matters itself, with the file name, so stderr stays quiet.
+inline void routeLogs() {
+  static const bool done = [] {
+    av_log_set_callback([](void* avcl, int level, const char* fmt, va_list args) {
+      if (level > AV_LOG_WARNING || s4d::log::level() > s4d::log::Level::Debug) return;
+      char line[1024];
+      int prefix = 1;
+      av_log_format_line2(avcl, level, fmt, args, line, sizeof line, &prefix);
+      std::string text(line);
+      while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+      s4d::log::debug("ffmpeg: ", text);
+    });
+    return true;
+  }();
+  (void)done;
 }
 
 }  // namespace s4d::ff

@@ -43,6 +43,7 @@ struct VideoReader::Impl {
 };
 
 void VideoReader::Impl::open() {
+  ff::routeLogs();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw FormatError(file, "file does not exist");
   if (fs::is_directory(path, ec)) throw FormatError(file, "is a folder, not a video file");
