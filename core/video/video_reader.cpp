@@ -1,7 +1,9 @@
 #include "core/video/video_reader.h"
 
+#include <climits>
 #include <cmath>
 #include <system_error>
+#include <vector>
 
 #include "core/base/error.h"
 #include "core/base/log.h"
@@ -32,6 +34,32 @@ struct VideoReader::Impl {
   bool draining = false;  // the demuxer hit the end and the decoder got its flush packet
   bool checkLanding = false;
   std::int64_t landingTs = 0;
+  // Decode-order ranges [from, until) whose pictures may show concealed damage: from a
+  // packet that failed (or a frame flagged damaged) to the next keyframe decoded cleanly.
+  struct Taint {
+    int from, until;
+  };
+  std::vector<Taint> taints;
+
+  int decodeOrderOfPts(std::int64_t pts) const {
+    const int i = index.findByMatchPts(pts);
+    return i < 0 ? -1 : index.frames[i].decodeOrder;
+  }
+  void markDamaged(int decodeOrder) {
+    if (decodeOrder < 0) return;
+    if (!taints.empty() && taints.back().until == INT_MAX && decodeOrder >= taints.back().from)
+      return;
+    taints.push_back({decodeOrder, INT_MAX});
+  }
+  void markCleanKey(int decodeOrder) {
+    if (!taints.empty() && taints.back().until == INT_MAX && decodeOrder > taints.back().from)
+      taints.back().until = decodeOrder;
+  }
+  bool isTainted(int decodeOrder) const {
+    for (const auto& t : taints)
+      if (decodeOrder >= t.from && decodeOrder < t.until) return true;
+    return false;
+  }
 
   void open();
   void loadOrBuildIndex();
@@ -139,6 +167,7 @@ void VideoReader::Impl::seekTo(int keyFrame) {
   needSeek = false;
   draining = false;
   decoded = -1;
+  taints.clear();
   checkLanding = true;
   landingTs = ts;
 }
@@ -184,10 +213,15 @@ bool VideoReader::Impl::receive() {
       }
     }
     const int sent = avcodec_send_packet(dec.get(), pkt.get());
+    const int order = decodeOrderOfPts(pkt->pts);
+    const bool key = (pkt->flags & AV_PKT_FLAG_KEY) != 0;
     av_packet_unref(pkt.get());
     if (sent < 0 && sent != AVERROR(EAGAIN)) {
       ++stats.decodeErrors;
+      markDamaged(order);
       log::warning(file, ": corrupt video packet skipped: ", ff::errorText(sent));
+    } else if (key) {
+      markCleanKey(order);
     }
   }
 }
@@ -212,7 +246,17 @@ ImageRgb8 VideoReader::Impl::decodeTo(int target, int outW, int outH) {
         continue;
       }
       decoded = got;
+      const int order = index.frames[got].decodeOrder;
+      if ((frm->flags & AV_FRAME_FLAG_CORRUPT) || frm->decode_error_flags != 0) markDamaged(order);
       if (got == target) {
+        const bool damaged = isTainted(order);
+        if (damaged && !options.acceptDamagedFrames) {
+          av_frame_unref(frm.get());
+          throw FormatError(file, "frame " + std::to_string(target) +
+                                      " is damaged: the decoder had to conceal corrupt or "
+                                      "missing data");
+        }
+        if (damaged) log::warning(file, ": frame ", target, " is damaged (errors concealed)");
         ImageRgb8 image = convert(outW, outH);
         av_frame_unref(frm.get());
         returned = target;

@@ -19,6 +19,9 @@ struct VideoReaderOptions {
   // Decoder threads (0 = FFmpeg's choice). Frame threading adds latency to single seeks,
   // so the default uses slice threads only.
   int decoderThreads = 2;
+  // Frames the decoder flags as damaged (corrupt data concealed, references missing) raise a
+  // FormatError by default; true returns them anyway, with a logged warning.
+  bool acceptDamagedFrames = false;
 };
 
 struct VideoInfo {
