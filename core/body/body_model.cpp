@@ -9,7 +9,7 @@
 namespace s4d {
 namespace {
 
-constexpr const char* kRequired[] = {"v_template", "f",        "J_regressor", "weights",
+constexpr const char* kRequired[] = {"v_template", "f",        "J_regressor",  "weights",
                                      "shapedirs",  "posedirs", "kintree_table"};
 
 // Dense (rows x cols) double matrix from a C-order array of that many elements.
@@ -146,8 +146,8 @@ void BodyModel::save(const std::filesystem::path& path, bool compressed) const {
     return NpyArray::fromValues<double>(std::move(shape),
                                         std::span<const double>(r.data(), r.size()));
   };
-  NpzWriter out(path, {.compression = compressed ? NpzCompression::kDeflated
-                                                 : NpzCompression::kStored});
+  NpzWriter out(path,
+                {.compression = compressed ? NpzCompression::kDeflated : NpzCompression::kStored});
   out.add("v_template", dense(a_.vTemplate, {u(V), 3}));
   std::vector<std::uint32_t> f(a_.faces.data(), a_.faces.data() + a_.faces.size());
   out.add("f", NpyArray::fromValues<std::uint32_t>({u(a_.faces.rows()), 3}, f));

@@ -23,21 +23,20 @@ inline constexpr int kSensorMount = kHead;
 }  // namespace smpl_joint
 
 // SMPL's kinematic tree and joint names, in joint order.
-inline constexpr std::array<int, 24> kSmplParents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
-                                                     9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+inline constexpr std::array<int, 24> kSmplParents = {-1, 0, 0, 0,  1,  2,  3,  4,  5,  6,  7,  8,
+                                                     9,  9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
 inline constexpr std::array<std::string_view, 24> kSmplJointNames = {
-    "pelvis",         "left_hip",       "right_hip",  "spine1",      "left_knee",
-    "right_knee",     "spine2",         "left_ankle", "right_ankle", "spine3",
-    "left_foot",      "right_foot",     "neck",       "left_collar", "right_collar",
-    "head",           "left_shoulder",  "right_shoulder", "left_elbow", "right_elbow",
-    "left_wrist",     "right_wrist",    "left_hand",  "right_hand"};
+    "pelvis",     "left_hip",    "right_hip",    "spine1",      "left_knee",     "right_knee",
+    "spine2",     "left_ankle",  "right_ankle",  "spine3",      "left_foot",     "right_foot",
+    "neck",       "left_collar", "right_collar", "head",        "left_shoulder", "right_shoulder",
+    "left_elbow", "right_elbow", "left_wrist",   "right_wrist", "left_hand",     "right_hand"};
 // Index of a joint name, or -1.
 int smplJointIndex(std::string_view name);
 
 struct FootVertexOptions {
-  double soleHeight = 0.03;     // metres above the lowest foot vertex that count as sole
-  double heelFraction = 0.3;    // rear share of the foot length that is heel
-  double toeFraction = 0.3;     // front share that is toe
+  double soleHeight = 0.03;   // metres above the lowest foot vertex that count as sole
+  double heelFraction = 0.3;  // rear share of the foot length that is heel
+  double toeFraction = 0.3;   // front share that is toe
 };
 
 // Sole vertices of each foot in the template (Y up, facing +Z), from the vertices whose

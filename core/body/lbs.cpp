@@ -44,7 +44,8 @@ JointTransforms poseJoints(const BodyModel& model, const JointMatrix& restJoints
   JointTransforms t;
   const auto& parents = model.parents();
   for (int j = 0; j < BodyModel::kJoints; ++j) {
-    const Eigen::Matrix3d local = rodrigues(Eigen::Vector3d(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]));
+    const Eigen::Matrix3d local =
+        rodrigues(Eigen::Vector3d(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]));
     t.restJoint[j] = restJoints.row(j).transpose();
     if (j == 0) {
       t.rotation[0] = local;
@@ -61,8 +62,9 @@ JointTransforms poseJoints(const BodyModel& model, const JointMatrix& restJoints
 Eigen::Matrix<double, 207, 1> poseFeatures(const SmplPose& pose) {
   Eigen::Matrix<double, 207, 1> f;
   for (int j = 1; j < BodyModel::kJoints; ++j) {
-    const Eigen::Matrix3d r = rodrigues(Eigen::Vector3d(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2])) -
-                              Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d r =
+        rodrigues(Eigen::Vector3d(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2])) -
+        Eigen::Matrix3d::Identity();
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) f[9 * (j - 1) + 3 * a + b] = r(a, b);
   }
@@ -136,9 +138,11 @@ MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
         offsets.noalias() = model.posedirs() * features;  // one product for the whole batch
       }
       for (std::size_t f = b0; f < b1; ++f) {
-        const JointTransforms t = poseJoints(model, shaped.joints, motion.poses[f], motion.trans[f]);
+        const JointTransforms t =
+            poseJoints(model, shaped.joints, motion.poses[f], motion.trans[f]);
         out.joints[f] = jointPositions(t);
-        if (options.withVertices) skin(model, shaped, offsets.col(f - b0).data(), t, out.vertices[f]);
+        if (options.withVertices)
+          skin(model, shaped, offsets.col(f - b0).data(), t, out.vertices[f]);
       }
       done += b1 - b0;
       if (job && job->isCancelled()) stop = true;

@@ -62,8 +62,8 @@ struct LbsOptions {
 };
 
 struct MotionMeshes {
-  std::vector<JointMatrix> joints;      // per frame
-  std::vector<VertexMatrix> vertices;   // per frame, empty when !withVertices
+  std::vector<JointMatrix> joints;     // per frame
+  std::vector<VertexMatrix> vertices;  // per frame, empty when !withVertices
 };
 // Evaluates every frame of `motion` (betas from the motion). Checks cancel and reports
 // progress per batch. Throws InvalidArgument if poses and trans differ in length.

@@ -17,8 +17,8 @@ namespace {
 using procedural::Bone;
 
 constexpr int kJ = BodyModel::kJoints;
-constexpr std::array<int, 24> kParents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
-                                          9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+constexpr std::array<int, 24> kParents = {-1, 0, 0, 0,  1,  2,  3,  4,  5,  6,  7,  8,
+                                          9,  9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
 constexpr double kBoneSoftness = 0.012;  // metres: how far bone influence fades across gaps
 constexpr int kRegressorVertices = 32;
 
@@ -37,7 +37,8 @@ BoneInfluence influenceOf(const Eigen::Vector3d& x) {
   const auto& bones = procedural::bones();
   BoneInfluence in{std::vector<double>(bones.size()), std::vector<double>(bones.size())};
   std::vector<double> f(bones.size());
-  for (std::size_t s = 0; s < bones.size(); ++s) f[s] = procedural::boneField(bones[s], x, &in.t[s]);
+  for (std::size_t s = 0; s < bones.size(); ++s)
+    f[s] = procedural::boneField(bones[s], x, &in.t[s]);
   const double fmin = *std::min_element(f.begin(), f.end());
   double sum = 0;
   for (std::size_t s = 0; s < bones.size(); ++s) {
@@ -50,7 +51,8 @@ BoneInfluence influenceOf(const Eigen::Vector3d& x) {
 }
 
 // Bone s's share of a vertex at t split between its owner, its child and the owner's parent.
-void splitToJoints(const Bone& b, double t, double share, Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> w) {
+void splitToJoints(const Bone& b, double t, double share,
+                   Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> w) {
   const double len = (b.b - b.a).norm();
   const double band = std::min(0.5 * len, 0.08);
   const double along = t * len;
@@ -124,7 +126,8 @@ void regressJoint(const VertexMatrix& v, const Eigen::Vector3d& joint,
   std::iota(order.begin(), order.end(), 0);
   const int k = std::min<int>(kRegressorVertices, int(v.rows()));
   std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
-    return (v.row(a).transpose() - joint).squaredNorm() < (v.row(b).transpose() - joint).squaredNorm();
+    return (v.row(a).transpose() - joint).squaredNorm() <
+           (v.row(b).transpose() - joint).squaredNorm();
   });
   Eigen::MatrixXd c(4, k);
   for (int i = 0; i < k; ++i) c.col(i) << v.row(order[i]).transpose(), 1.0;
@@ -168,7 +171,8 @@ BodyModel makeProceduralBodyModel(const ProceduralBodyOptions& options) {
   }
 
   a.jointRegressor = Eigen::MatrixXd::Zero(kJ, V);
-  for (int j = 0; j < kJ; ++j) regressJoint(a.vTemplate, J.row(j).transpose(), a.jointRegressor.row(j));
+  for (int j = 0; j < kJ; ++j)
+    regressJoint(a.vTemplate, J.row(j).transpose(), a.jointRegressor.row(j));
 
   // Bulge = c * blend * (1 - cos angle) * normal, and (1 - cos) = -trace(R - I) / 2.
   a.posedirs = Eigen::MatrixXd::Zero(3 * V, BodyModel::kPoseFeatures);

@@ -25,7 +25,7 @@
 namespace s4d {
 
 struct ProceduralBodyOptions {
-  double gridSpacing = 0.03;  // metres; smaller gives more vertices (0.03: about 8000)
+  double gridSpacing = 0.03;      // metres; smaller gives more vertices (0.03: about 8000)
   double correctiveBulge = 0.01;  // metres of posedirs bulge at a right angle; 0 = none
 };
 

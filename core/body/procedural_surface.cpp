@@ -68,16 +68,16 @@ std::vector<Bone> makeBones() {
     const double sx = side == 0 ? 1.0 : -1.0;
     const int o = side;  // left joints have the smaller index of each pair
     bone(0, 1 + o, 0.100, 0.088);
-    bone(1 + o, 4 + o, 0.085, 0.056);        // thigh
-    bone(4 + o, 7 + o, 0.052, 0.038);        // shin
-    bone(7 + o, 10 + o, 0.040, 0.034, 1, 0.70);  // foot
+    bone(1 + o, 4 + o, 0.085, 0.056);                                 // thigh
+    bone(4 + o, 7 + o, 0.052, 0.038);                                 // shin
+    bone(7 + o, 10 + o, 0.040, 0.034, 1, 0.70);                       // foot
     end(7 + o, {sx * 0.090, -1.150, -0.060}, 0.042, 0.032, 1, 0.85);  // heel
     end(10 + o, {sx * 0.120, -1.165, 0.165}, 0.033, 0.024, 1, 0.60);  // toes
     bone(9, 13 + o, 0.095, 0.070, 2, 0.80);
     bone(13 + o, 16 + o, 0.070, 0.058);
-    bone(16 + o, 18 + o, 0.052, 0.040);      // upper arm
-    bone(18 + o, 20 + o, 0.038, 0.028);      // forearm
-    bone(20 + o, 22 + o, 0.032, 0.032, 1, 0.60);  // palm
+    bone(16 + o, 18 + o, 0.052, 0.040);                               // upper arm
+    bone(18 + o, 20 + o, 0.038, 0.028);                               // forearm
+    bone(20 + o, 22 + o, 0.032, 0.032, 1, 0.60);                      // palm
     end(22 + o, {sx * 0.865, 0.210, -0.025}, 0.030, 0.022, 1, 0.60);  // fingers
   }
   return b;

@@ -40,7 +40,8 @@ class RayGrid {
     fwd_ = centroid - eye;
     if (fwd_.norm() < 1e-12) fwd_ = Eigen::Vector3d::UnitX();
     fwd_.normalize();
-    Eigen::Vector3d ref = std::abs(fwd_.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    Eigen::Vector3d ref =
+        std::abs(fwd_.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
     up_ = (ref - ref.dot(fwd_) * fwd_).normalized();
     right_ = fwd_.cross(up_);
     double azLo = kInf, azHi = -kInf, elLo = kInf, elHi = -kInf;

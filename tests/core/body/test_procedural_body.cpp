@@ -60,7 +60,8 @@ TEST(ProceduralBody, ArraysAreConsistentSmplLayout) {
   for (int k = 0; k < 24; ++k) EXPECT_NEAR(m.jointRegressor().row(k).sum(), 1.0, 1e-10);
   // The joints lie inside the surface: each has a vertex within 15 cm but none closer than 1 cm.
   for (int k = 0; k < 24; ++k) {
-    const double d = (m.vTemplate().rowwise() - proceduralTemplateJoints().row(k)).rowwise().norm().minCoeff();
+    const double d =
+        (m.vTemplate().rowwise() - proceduralTemplateJoints().row(k)).rowwise().norm().minCoeff();
     EXPECT_GT(d, 0.01) << k;
     EXPECT_LT(d, 0.15) << k;
   }
