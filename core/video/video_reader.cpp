@@ -1,5 +1,6 @@
 #include "core/video/video_reader.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <system_error>
@@ -40,20 +41,23 @@ struct VideoReader::Impl {
     int from, until;
   };
   std::vector<Taint> taints;
+  std::vector<int> cleanKeys;  // decode order of keyframes sent without error since the seek
 
   int decodeOrderOfPts(std::int64_t pts) const {
     const int i = index.findByMatchPts(pts);
     return i < 0 ? -1 : index.frames[i].decodeOrder;
   }
   void markDamaged(int decodeOrder) {
-    if (decodeOrder < 0) return;
-    if (!taints.empty() && taints.back().until == INT_MAX && decodeOrder >= taints.back().from)
-      return;
-    taints.push_back({decodeOrder, INT_MAX});
+    if (decodeOrder < 0 || isTainted(decodeOrder)) return;
+    // Damage reported late (reordered output) ends at a keyframe that was already sent.
+    const auto k = std::upper_bound(cleanKeys.begin(), cleanKeys.end(), decodeOrder);
+    taints.push_back({decodeOrder, k == cleanKeys.end() ? INT_MAX : *k});
   }
   void markCleanKey(int decodeOrder) {
-    if (!taints.empty() && taints.back().until == INT_MAX && decodeOrder > taints.back().from)
-      taints.back().until = decodeOrder;
+    if (decodeOrder < 0) return;
+    if (cleanKeys.empty() || decodeOrder > cleanKeys.back()) cleanKeys.push_back(decodeOrder);
+    for (auto& t : taints)
+      if (t.until == INT_MAX && decodeOrder > t.from) t.until = decodeOrder;
   }
   bool isTainted(int decodeOrder) const {
     for (const auto& t : taints)
@@ -168,6 +172,7 @@ void VideoReader::Impl::seekTo(int keyFrame) {
   draining = false;
   decoded = -1;
   taints.clear();
+  cleanKeys.clear();
   checkLanding = true;
   landingTs = ts;
 }
@@ -238,6 +243,7 @@ ImageRgb8 VideoReader::Impl::decodeTo(int target, int outW, int outH) {
   const bool forward = !needSeek && decoded >= 0 && target > decoded &&
                        target - decoded <= target - want.keyFrame + 1;
   if (!forward) seekTo(want.keyFrame);
+  bool decoderIntact = false;
   try {
     while (receive()) {
       const int got = index.findByMatchPts(ff::frameTimestamp(frm.get()));
@@ -252,6 +258,8 @@ ImageRgb8 VideoReader::Impl::decodeTo(int target, int outW, int outH) {
         const bool damaged = isTainted(order);
         if (damaged && !options.acceptDamagedFrames) {
           av_frame_unref(frm.get());
+          returned = target;     // nextFrame() moves on past it
+          decoderIntact = true;  // the decoder is fine and positioned after the target
           throw FormatError(file, "frame " + std::to_string(target) +
                                       " is damaged: the decoder had to conceal corrupt or "
                                       "missing data");
@@ -269,7 +277,7 @@ ImageRgb8 VideoReader::Impl::decodeTo(int target, int outW, int outH) {
                                     std::to_string(got) + "): the video data is corrupt");
     }
   } catch (...) {
-    needSeek = true;
+    if (!decoderIntact) needSeek = true;
     throw;
   }
   needSeek = true;
