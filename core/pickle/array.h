@@ -3,8 +3,10 @@
 // raw element bytes exactly as numpy wrote them (so a round trip is byte-identical).
 // toVector<T>() converts any numeric dtype to T in C (row-major) order.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,7 +40,13 @@ struct Array {
   static Array fromValues(std::vector<std::int64_t> shape, std::span<const T> values);
   template <typename T>
   static Array fromValues(std::vector<std::int64_t> shape, const std::vector<T>& values) {
-    return fromValues<T>(std::move(shape), std::span<const T>(values.data(), values.size()));
+    if constexpr (std::is_same_v<T, bool>) {  // std::vector<bool> has no data()
+      std::unique_ptr<bool[]> copy(new bool[values.size()]);
+      std::copy(values.begin(), values.end(), copy.get());
+      return fromValues<bool>(std::move(shape), std::span<const bool>(copy.get(), values.size()));
+    } else {
+      return fromValues<T>(std::move(shape), std::span<const T>(values.data(), values.size()));
+    }
   }
 
   bool operator==(const Array& other) const;

@@ -27,6 +27,7 @@ class Dict {
 
   const Value* find(const Value& key) const;
   const Value* find(std::string_view key) const;
+  const Value* find(const char* key) const { return find(std::string_view(key)); }
   bool contains(std::string_view key) const { return find(key) != nullptr; }
   // Throws TypeMismatch naming the key when absent.
   const Value& at(std::string_view key) const;
@@ -38,6 +39,10 @@ class Dict {
   void clear();
 
   bool operator==(const Dict& other) const;  // same items in the same order
+
+  // A collections.OrderedDict in the file: written back as one (plain dicts are ordered
+  // too, so this only keeps the Python type).
+  bool isOrderedDict = false;
 
  private:
   std::ptrdiff_t indexOf(const Value& key, std::size_t hash) const;

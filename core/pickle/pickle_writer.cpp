@@ -302,7 +302,13 @@ class Pickler {
     byte(items.size() > 3 ? op::kTuple : kTupleN[items.size()]);
   }
   void saveDict(const Dict& dict, std::size_t depth) {
-    byte(op::kEmptyDict);
+    if (dict.isOrderedDict) {
+      saveGlobal("collections", "OrderedDict");
+      byte(op::kEmptyTuple);
+      byte(op::kReduce);
+    } else {
+      byte(op::kEmptyDict);
+    }
     const auto& items = dict.items();
     for (std::size_t i = 0; i < items.size(); i += kBatch) {
       const std::size_t n = std::min(kBatch, items.size() - i);

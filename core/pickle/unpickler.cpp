@@ -142,6 +142,12 @@ Value Unpickler::loop() {
   fail(in_.empty() ? "empty file" : "truncated: the pickle ends without STOP");
 }
 
+void Unpickler::pushOrderedDict() {
+  Value d = newDict();
+  ValueAccess::sharedDict(d)->isOrderedDict = true;
+  pushValue(std::move(d));
+}
+
 void Unpickler::pushString(std::size_t n) {
   const std::string_view s = readSpan(checkedLength(n));
   if (!isValidUtf8(s)) fail("string is not valid UTF-8");
@@ -390,7 +396,7 @@ void Unpickler::dispatch(std::uint8_t code) {
         fail("NEWOBJ is only supported for collections.OrderedDict");
       if (tupleItems(std::move(args), "NEWOBJ arguments").size() != 0)
         fail("OrderedDict.__new__ with arguments");
-      return pushValue(newDict());
+      return pushOrderedDict();
     }
     default: {
       char hex[8];

@@ -207,6 +207,7 @@ class Unpickler {
   void appendItems(std::size_t from, Item& target);
   void setItems(std::size_t from, Item& target);
   void pushString(std::size_t n);
+  void pushOrderedDict();
   void pushLatin1(std::size_t n);
   void pushRawBytes(std::size_t n, bool byteArray);
   void pushLong(std::size_t n);

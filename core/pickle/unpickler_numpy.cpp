@@ -128,7 +128,7 @@ void Unpickler::reduce() {
     }
     case Callable::OrderedDict:
       if (!args.empty()) fail("OrderedDict() with arguments is not supported");
-      return pushValue(newDict());
+      return pushOrderedDict();
     case Callable::ByteArray:
       return pushValue(reduceByteArray(args));
     case Callable::Bytes:
