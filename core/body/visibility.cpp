@@ -141,14 +141,17 @@ std::vector<bool> visibleFaces(const VertexMatrix& vertices, const FaceMatrix& f
                      options.angularResolution);
   for (std::size_t c = 0; c < grid.cells(); ++c)
     if (grid.face(long(c)) >= 0) visible[grid.face(long(c))] = true;
-  // Faces too small to contain a cell centre: compare their centroid with the z-buffer.
+  // Faces that own no cell centre (small, or partly hidden): visible when their centroid or
+  // a corner is no farther than the z-buffer there.
+  auto passes = [&](const Eigen::Vector3d& p) {
+    const long cell = grid.cellOf(p);
+    return cell >= 0 && (p - viewpoint).norm() <= grid.depth(cell) + options.depthTolerance;
+  };
   for (Eigen::Index k = 0; k < faces.rows(); ++k) {
     if (visible[k] || !grid.frontFacing(k)) continue;
-    const Eigen::Vector3d centroid =
-        (vertices.row(faces(k, 0)) + vertices.row(faces(k, 1)) + vertices.row(faces(k, 2))) / 3.0;
-    const long cell = grid.cellOf(centroid);
-    if (cell < 0) continue;
-    visible[k] = (centroid - viewpoint).norm() <= grid.depth(cell) + options.depthTolerance;
+    const Eigen::Vector3d a = vertices.row(faces(k, 0)), b = vertices.row(faces(k, 1)),
+                          c = vertices.row(faces(k, 2));
+    visible[k] = passes((a + b + c) / 3.0) || passes(a) || passes(b) || passes(c);
   }
   return visible;
 }
