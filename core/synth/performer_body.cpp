@@ -1,0 +1,76 @@
+#include "core/synth/performer_body.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace s4d::synth {
+
+PerformerBody::PerformerBody(const BodyModel& model, const std::array<double, 10>& betas,
+                             const PerformerScript& script, const Scene& scene, int threads)
+    : model_(model), script_(script), shaped_(shapeBody(model, betas)) {
+  restPelvis_ = shaped_.joints.row(0).transpose();
+  // Foot vertices: those skinned mostly to the ankles and feet (SMPL joints 7, 8, 10, 11).
+  const auto& offsets = model.skinOffsets();
+  const auto& entries = model.skinEntries();
+  for (int v = 0; v < model.vertexCount(); ++v) {
+    int best = -1;
+    double w = -1;
+    for (int e = offsets[v]; e < offsets[v + 1]; ++e)
+      if (entries[e].weight > w) {
+        w = entries[e].weight;
+        best = entries[e].index;
+      }
+    if (best == 7 || best == 8 || best == 10 || best == 11) footVertices_.push_back(v);
+  }
+  const auto n = static_cast<std::size_t>(std::ceil(script.duration() * kGridRate)) + 2;
+  zGrid_.assign(n, 0.0);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k = next++; k < n; k = next++) {
+      const double t = k / kGridRate;
+      const TrueBodyFrame f = unsolved(t);
+      const BodyFrame b = evaluateFrame(model_, shaped_, f.pose, f.trans, true);
+      double gap = std::numeric_limits<double>::infinity();
+      for (const int v : footVertices_) {
+        const Eigen::Vector3d p = b.vertices.row(v).transpose();
+        gap = std::min(gap, p.z() - scene.heightAt(p.x(), p.y(), p.z() + 0.5));
+      }
+      if (!std::isfinite(gap)) gap = 0;
+      zGrid_[k] = f.trans.z() - gap + script_.at(t).lift;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::max(1, threads); ++i) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+}
+
+TrueBodyFrame PerformerBody::unsolved(double t) const {
+  const PerformerState st = script_.at(t);
+  TrueBodyFrame f;
+  f.pose = st.bodyPose;
+  const Eigen::Vector3d root = rootAxisAngle(st.heading, st.lean);
+  for (int c = 0; c < 3; ++c) f.pose[c] = root[c];
+  // The root turns about J0, so the pelvis lands at J0 + trans: put it over pelvisXY.
+  f.trans = Eigen::Vector3d(st.pelvisXY.x(), st.pelvisXY.y(), 0.0) - restPelvis_;
+  return f;
+}
+
+TrueBodyFrame PerformerBody::at(double t) const {
+  TrueBodyFrame f = unsolved(t);
+  const double x = std::clamp(t * kGridRate, 0.0, static_cast<double>(zGrid_.size() - 1));
+  const auto i = std::min(static_cast<std::size_t>(x), zGrid_.size() - 2);
+  const double w = x - i;
+  f.trans.z() = zGrid_[i] * (1 - w) + zGrid_[i + 1] * w;
+  return f;
+}
+
+BodyFrame PerformerBody::evaluate(double t, bool withVertices) const {
+  const TrueBodyFrame f = at(t);
+  return evaluateFrame(model_, shaped_, f.pose, f.trans, withVertices);
+}
+
+}  // namespace s4d::synth
