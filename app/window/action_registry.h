@@ -1,0 +1,35 @@
+#pragma once
+// Every user action of the studio with an id, a category and a default shortcut. Shortcuts
+// are configurable (stored in QSettings) and a shortcut already in use is refused.
+
+#include <QAction>
+#include <QKeySequence>
+#include <QObject>
+#include <QString>
+#include <vector>
+
+namespace s4d::app {
+
+class ActionRegistry : public QObject {
+  Q_OBJECT
+ public:
+  explicit ActionRegistry(QWidget* owner);
+
+  QAction* add(const QString& id, const QString& text, const QString& category,
+               const QKeySequence& shortcut = {});
+  QAction* action(const QString& id) const;
+  const std::vector<QAction*>& actions() const { return actions_; }
+
+  // Returns an empty string on success, else why it was refused (a conflict).
+  QString setShortcut(const QString& id, const QKeySequence& shortcut);
+  QKeySequence defaultShortcut(const QString& id) const;
+  // The action that already uses this shortcut, if any.
+  QAction* actionForShortcut(const QKeySequence& shortcut) const;
+  void loadUserShortcuts();
+
+ private:
+  QWidget* owner_;
+  std::vector<QAction*> actions_;
+};
+
+}  // namespace s4d::app

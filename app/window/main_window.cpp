@@ -1,0 +1,262 @@
+#include "app/window/main_window.h"
+
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+
+#include "app/demo_sequence.h"
+#include "app/jobs/job_runner.h"
+#include "app/jobs/job_status_widget.h"
+#include "app/window/action_registry.h"
+#include "app/window/sequence_view_controller.h"
+#include "app/window/shortcuts_dialog.h"
+#include "core/base/version.h"
+#include "core/sequence/sequence.h"
+#include "core/video/video_frame_source.h"
+#include "widgets/panels/inspector_panel.h"
+#include "widgets/panels/log_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+#include "widgets/video/video_pane.h"
+#include "widgets/viewport/viewport_widget.h"
+
+namespace s4d::app {
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setObjectName("mainWindow");
+  setWindowTitle(tr("SLOPER4D Studio"));
+  resize(1400, 900);
+  jobs_ = new JobRunner(this, 2);
+  playback_ = new ui::PlaybackController(this);
+  createPanes();
+  actions_ = new ActionRegistry(this);
+  createActions();
+  createMenus();
+  actions_->loadUserShortcuts();
+  sequenceView_ = new SequenceViewController(
+      StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_}, this);
+  statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
+  frameLabel_ = new QLabel(this);
+  statusBar()->addPermanentWidget(frameLabel_);
+  connect(playback_, &ui::PlaybackController::currentFrameChanged, this, [this](int f, double t) {
+    frameLabel_->setText(tr("frame %1 / %2   t = %3 s").arg(f).arg(playback_->frameCount()).arg(t, 0, 'f', 3));
+  });
+  connect(videoPane_, &ui::VideoPane::pixelHovered, this, [this](QPointF p, QColor c) {
+    statusBar()->showMessage(tr("pixel (%1, %2)  rgb %3 %4 %5").arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1)
+                                 .arg(c.red()).arg(c.green()).arg(c.blue()), 2000);
+  });
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  statusBar()->showMessage(tr("3D view: %1").arg(ui::ViewportWidget::backendName(viewport_->backend())), 5000);
+}
+
+MainWindow::~MainWindow() { jobs_->cancelAll(); }
+
+void MainWindow::createPanes() {
+  viewport_ = new ui::ViewportWidget(this);
+  setCentralWidget(viewport_);
+  auto dock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  videoPane_ = new ui::VideoPane(this);
+  dock(tr("Video"), "videoDock", videoPane_, Qt::RightDockWidgetArea);
+  timeline_ = new ui::TimelineWidget(this);
+  dock(tr("Timeline"), "timelineDock", timeline_, Qt::BottomDockWidgetArea);
+  inspector_ = new ui::InspectorPanel(this);
+  dock(tr("Inspector"), "inspectorDock", inspector_, Qt::LeftDockWidgetArea);
+  logPanel_ = new ui::LogPanel(this);
+  auto* logDock = dock(tr("Log"), "logDock", logPanel_, Qt::BottomDockWidgetArea);
+  tabifyDockWidget(findChild<QDockWidget*>("timelineDock"), logDock);
+  findChild<QDockWidget*>("timelineDock")->raise();
+}
+
+void MainWindow::createActions() {
+  auto* a = actions_;
+  connect(a->add("file.open", tr("&Open Sequence..."), tr("File"), QKeySequence::Open), &QAction::triggered, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a SLOPER4D sequence folder"));
+    if (!dir.isEmpty()) openSequence(dir);
+  });
+  connect(a->add("file.demo", tr("Open &Demo Sequence"), tr("File"), QKeySequence(tr("Ctrl+Shift+D"))),
+          &QAction::triggered, this, &MainWindow::openDemo);
+  connect(a->add("file.quit", tr("&Quit"), tr("File"), QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
+
+  auto* pb = playback_;
+  connect(a->add("play.toggle", tr("Play / Pause"), tr("Playback"), QKeySequence(Qt::Key_Space)), &QAction::triggered, pb,
+          &ui::PlaybackController::togglePlay);
+  connect(a->add("play.next", tr("Next frame"), tr("Playback"), QKeySequence(Qt::Key_F)), &QAction::triggered, pb, [pb] { pb->step(1); });
+  connect(a->add("play.prev", tr("Previous frame"), tr("Playback"), QKeySequence(Qt::Key_D)), &QAction::triggered, pb, [pb] { pb->step(-1); });
+  a->action("play.next")->setShortcuts({QKeySequence(Qt::Key_F), QKeySequence(Qt::Key_Right)});
+  a->action("play.prev")->setShortcuts({QKeySequence(Qt::Key_D), QKeySequence(Qt::Key_Left)});
+  connect(a->add("play.next10", tr("Forward 10 frames"), tr("Playback"), QKeySequence(tr("Shift+F"))), &QAction::triggered, pb, [pb] { pb->step(10); });
+  connect(a->add("play.prev10", tr("Back 10 frames"), tr("Playback"), QKeySequence(tr("Shift+D"))), &QAction::triggered, pb, [pb] { pb->step(-10); });
+  a->action("play.next10")->setShortcuts({QKeySequence(tr("Shift+F")), QKeySequence(tr("Shift+Right"))});
+  a->action("play.prev10")->setShortcuts({QKeySequence(tr("Shift+D")), QKeySequence(tr("Shift+Left"))});
+  connect(a->add("play.start", tr("First frame"), tr("Playback"), QKeySequence(Qt::Key_Home)), &QAction::triggered, pb, &ui::PlaybackController::goToStart);
+  connect(a->add("play.end", tr("Last frame"), tr("Playback"), QKeySequence(Qt::Key_End)), &QAction::triggered, pb, &ui::PlaybackController::goToEnd);
+  connect(a->add("play.goto", tr("Go to frame..."), tr("Playback"), QKeySequence(tr("Ctrl+G"))), &QAction::triggered, this, &MainWindow::goToFrameDialog);
+  connect(a->add("play.faster", tr("Faster"), tr("Playback"), QKeySequence(Qt::Key_BracketRight)), &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() * 2); });
+  connect(a->add("play.slower", tr("Slower"), tr("Playback"), QKeySequence(Qt::Key_BracketLeft)), &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() / 2); });
+
+  auto* vp = viewport_;
+  connect(a->add("view.reset", tr("Fit to data"), tr("View"), QKeySequence(tr("Ctrl+0"))), &QAction::triggered, vp, &ui::ViewportWidget::resetCamera);
+  connect(a->add("view.top", tr("Top view"), tr("View"), QKeySequence(tr("Ctrl+1"))), &QAction::triggered, vp,
+          [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Top); });
+  connect(a->add("view.front", tr("Front view"), tr("View"), QKeySequence(tr("Ctrl+2"))), &QAction::triggered, vp,
+          [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Front); });
+  connect(a->add("view.side", tr("Side view"), tr("View"), QKeySequence(tr("Ctrl+3"))), &QAction::triggered, vp,
+          [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Side); });
+  connect(a->add("timeline.all", tr("Show whole timeline"), tr("View"), QKeySequence(tr("Ctrl+Shift+0"))), &QAction::triggered,
+          timeline_, &ui::TimelineWidget::showAll);
+  connect(a->add("jobs.cancel", tr("Cancel running jobs"), tr("Jobs"), QKeySequence(Qt::Key_Escape)), &QAction::triggered,
+          jobs_, &JobRunner::cancelAll);
+  connect(a->add("help.shortcuts", tr("Keyboard shortcuts"), tr("Help"), QKeySequence(Qt::Key_F1)), &QAction::triggered, this, [this] {
+    auto* d = new ShortcutsDialog(actions_, this);
+    d->setAttribute(Qt::WA_DeleteOnClose);
+    d->open();
+  });
+  a->action("help.shortcuts")->setShortcuts({QKeySequence(Qt::Key_F1), QKeySequence(Qt::Key_Question)});
+  connect(a->add("help.about", tr("About"), tr("Help")), &QAction::triggered, this, [this] {
+    QMessageBox::about(this, tr("About SLOPER4D Studio"),
+                       tr("SLOPER4D Studio %1\nAnnotation and review of scene-aware 4D human capture.").arg(S4D_VERSION_STRING));
+  });
+}
+
+void MainWindow::createMenus() {
+  auto* a = actions_;
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(a->action("file.open"));
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  rebuildRecentMenu();
+  file->addAction(a->action("file.demo"));
+  file->addSeparator();
+  file->addAction(a->action("file.quit"));
+  QMenu* play = menuBar()->addMenu(tr("&Playback"));
+  for (const char* id : {"play.toggle", "play.prev", "play.next", "play.prev10", "play.next10", "play.start", "play.end",
+                         "play.goto", "play.slower", "play.faster"})
+    play->addAction(a->action(id));
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (const char* id : {"view.reset", "view.top", "view.front", "view.side", "timeline.all"}) view->addAction(a->action(id));
+  view->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  QMenu* jobs = menuBar()->addMenu(tr("&Jobs"));
+  jobs->addAction(a->action("jobs.cancel"));
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(a->action("help.shortcuts"));
+  help->addAction(a->action("help.about"));
+}
+
+void MainWindow::openSequence(const QString& folder) {
+  statusBar()->showMessage(tr("Opening %1 ...").arg(folder));
+  struct Opened {
+    std::shared_ptr<Sequence> sequence;
+    std::shared_ptr<VideoFrameSource> video;
+    QString videoProblem;
+  };
+  auto result = std::make_shared<Opened>();
+  const std::filesystem::path path = folder.toStdString();
+  jobs_->submit(
+      tr("Opening %1").arg(folder),
+      [result, path](JobContext& job) {
+        SubJobContext seqJob(job, 0.0, 0.6);
+        result->sequence = Sequence::open(path, {}, &seqJob);
+        const auto& video = result->sequence->layout().video;
+        if (!video.empty()) {
+          job.reportProgress(0.7, "indexing video");
+          try {
+            result->video = std::make_shared<VideoFrameSource>(video);
+          } catch (const std::exception& e) {
+            result->videoProblem = QString::fromUtf8(e.what());
+          }
+        }
+      },
+      [this, result, folder] {
+        sequenceView_->setSequence(result->sequence, result->video, result->videoProblem);
+        inspector_->setSection(tr("Sequence"), {});
+        ui::InspectorPanel::Rows rows;
+        for (const auto& s : result->sequence->summaries())
+          rows.emplace_back(QString::fromStdString(s.name),
+                            s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
+                                            (s.problems.empty() ? QString() : tr(" (%1 problems)").arg(s.problems.size()))
+                                      : tr("missing"));
+        inspector_->setSection(tr("Sequence"), rows);
+        setWindowTitle(tr("%1 - SLOPER4D Studio").arg(QString::fromStdString(result->sequence->name())));
+        rememberRecent(folder);
+        statusBar()->showMessage(tr("Opened %1").arg(folder), 5000);
+        emit sequenceOpened(folder);
+      },
+      [this, folder](const QString& message, bool cancelled) {
+        if (!cancelled) showError(tr("Cannot open sequence"), message);
+        emit sequenceFailed(message);
+      });
+}
+
+void MainWindow::openDemo() {
+  const QString dir = QString::fromStdString(demoSequenceDir().string());
+  if (demoSequenceReady(demoSequenceDir())) {
+    openSequence(dir);
+    return;
+  }
+  jobs_->submit(
+      tr("Generating the demo sequence"), [](JobContext& job) { generateDemoSequence(demoSequenceDir(), job); },
+      [this, dir] { openSequence(dir); },
+      [this](const QString& message, bool cancelled) {
+        if (!cancelled) showError(tr("Cannot generate the demo"), message);
+        emit sequenceFailed(message);
+      });
+}
+
+void MainWindow::showError(const QString& title, const QString& message) {
+  statusBar()->showMessage(message, 10000);
+  // Window-modal and non-blocking: the GUI keeps running (and tests can close it).
+  auto* box = new QMessageBox(QMessageBox::Warning, title, message, QMessageBox::Ok, this);
+  box->setObjectName("errorBox");
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
+}
+
+void MainWindow::rememberRecent(const QString& folder) {
+  QSettings settings;
+  QStringList recent = settings.value("recentSequences").toStringList();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  while (recent.size() > 10) recent.removeLast();
+  settings.setValue("recentSequences", recent);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings().value("recentSequences").toStringList();
+  for (const QString& f : recent) recentMenu_->addAction(f, this, [this, f] { openSequence(f); });
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::goToFrameDialog() {
+  bool ok = false;
+  const int n = std::max(1, playback_->frameCount());
+  const int f = QInputDialog::getInt(this, tr("Go to frame"), tr("Frame (0 to %1):").arg(n - 1), playback_->currentFrame(), 0,
+                                     n - 1, 1, &ok);
+  if (ok) playback_->setCurrentFrame(f);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  jobs_->cancelAll();
+  event->accept();
+}
+
+}  // namespace s4d::app

@@ -1,0 +1,175 @@
+#include "app/window/sequence_view_controller.h"
+
+#include <QImage>
+#include <QMetaObject>
+
+#include "core/sequence/sequence.h"
+#include "core/video/video_frame_source.h"
+#include "widgets/common/latest_request_worker.h"
+#include "widgets/layers/point_cloud_layer.h"
+#include "widgets/layers/trajectory_layer.h"
+#include "widgets/panels/inspector_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+#include "widgets/video/frame_loader.h"
+#include "widgets/video/video_pane.h"
+#include "widgets/viewport/viewport_widget.h"
+
+namespace s4d::app {
+
+SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject* parent)
+    : QObject(parent), panes_(panes), cloudWorker_(std::make_unique<ui::LatestRequestWorker>()) {
+  lidarLayer_ = std::make_unique<ui::PointCloudLayer>(panes_.viewport->renderer(), tr("LiDAR frame"));
+  trajectoryLayer_ = std::make_unique<ui::TrajectoryLayer>(panes_.viewport->renderer(), QColor(250, 200, 60));
+  connect(panes_.playback, &ui::PlaybackController::currentFrameChanged, this,
+          &SequenceViewController::onFrameChanged);
+  connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback, &ui::PlaybackController::seekTime);
+}
+
+SequenceViewController::~SequenceViewController() {
+  cloudWorker_.reset();  // joins before the layers go
+  if (video_) video_->setReadyCallback({});
+}
+
+void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequence,
+                                         std::shared_ptr<VideoFrameSource> video,
+                                         const QString& videoProblem) {
+  clear();
+  sequence_ = std::move(sequence);
+  video_ = std::move(video);
+  const Sequence* seq = sequence_.get();
+  cloudWorker_->setHandler([this, seq](int frame) {
+    std::shared_ptr<const PointCloud> cloud;
+    QString error;
+    try {
+      cloud = seq->lidarFrame(static_cast<std::size_t>(frame));
+    } catch (const std::exception& e) {
+      error = QString::fromUtf8(e.what());
+    }
+    QMetaObject::invokeMethod(
+        this, [this, frame, cloud, error] { onCloudLoaded(frame, cloud, error); }, Qt::QueuedConnection);
+  });
+  if (video_) {
+    video_->setReadyCallback([this](const FrameResult& r) {
+      if (r.prefetched) return;
+      QImage img;
+      if (r.image) img = ui::FrameLoader::toQImage(*r.image);  // copies: the cache keeps its frame
+      QMetaObject::invokeMethod(
+          this, [this, index = r.index, img, error = QString::fromStdString(r.error)] { onVideoFrame(index, img, error); },
+          Qt::QueuedConnection);
+    });
+    panes_.video->setMessage(tr("decoding..."));
+  } else {
+    panes_.video->clear();
+    panes_.video->setMessage(videoProblem.isEmpty() ? tr("This sequence has no video") : videoProblem);
+  }
+  trajectoryLayer_->setTrajectory(sequence_->lidarTrajectory());
+  buildTimelineLanes();
+  std::vector<double> times = sequence_->lidarTimes();
+  if (times.empty() && !sequence_->lidarTrajectory().empty())
+    for (const auto& p : sequence_->lidarTrajectory()) times.push_back(p.time);
+  if (!times.empty()) panes_.timeline->setExtent(times.front(), times.back());
+  panes_.playback->setFrameTimes(std::move(times));  // emits currentFrameChanged(0)
+}
+
+void SequenceViewController::clear() {
+  cloudWorker_->setHandler({});
+  if (video_) video_->setReadyCallback({});
+  video_.reset();
+  sequence_.reset();
+  lidarLayer_->clear();
+  trajectoryLayer_->setTrajectory({});
+  wantedVideoFrame_ = wantedLidarFrame_ = -1;
+  cameraInitialized_ = false;
+  panes_.video->clear();
+  panes_.timeline->setLanes({});
+  panes_.viewport->requestRender();
+}
+
+int SequenceViewController::shownLidarFrame() const { return lidarLayer_->tag(); }
+
+void SequenceViewController::waitForLidarIdle() { cloudWorker_->waitIdle(); }
+
+int SequenceViewController::videoFrameForTime(double masterTime) const {
+  if (!video_ || !sequence_) return -1;
+  // Until the streams are synchronized the video is assumed to start with the first LiDAR
+  // frame and to run on the same clock.
+  const auto& lidar = sequence_->lidarTimes();
+  const double t0 = lidar.empty() ? 0.0 : lidar.front();
+  return video_->index().frameIndexAt(masterTime - t0);
+}
+
+void SequenceViewController::onFrameChanged(int frame, double time) {
+  if (!sequence_) return;
+  if (frame < static_cast<int>(sequence_->lidarFrameCount())) {
+    wantedLidarFrame_ = frame;
+    cloudWorker_->request(frame);
+  }
+  trajectoryLayer_->setCurrentIndex(frame);
+  if (video_) {
+    wantedVideoFrame_ = videoFrameForTime(time);
+    if (wantedVideoFrame_ >= 0) video_->request(wantedVideoFrame_);
+  }
+  panes_.timeline->setPlayheadTime(time);
+  updateInspector(frame, time);
+  panes_.viewport->requestRender();
+}
+
+void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const PointCloud> cloud,
+                                           QString error) {
+  if (!sequence_) return;
+  if (!error.isEmpty()) {
+    panes_.inspector->setSection(tr("Frame"), {{tr("error"), error}});
+    return;
+  }
+  lidarLayer_->setCloud(*cloud, frame);
+  if (!cameraInitialized_ && cloud->size() > 0) {
+    cameraInitialized_ = true;
+    panes_.viewport->resetCamera();
+  }
+  panes_.viewport->requestRender();
+  emit lidarFrameShown(frame);
+}
+
+void SequenceViewController::onVideoFrame(int frame, QImage image, QString error) {
+  if (!video_ || frame != wantedVideoFrame_) return;  // stale: the playhead moved on
+  if (!error.isEmpty()) {
+    panes_.video->setMessage(error);
+    return;
+  }
+  panes_.video->setFrame(frame, std::move(image));
+  emit videoFrameShown(frame);
+}
+
+void SequenceViewController::buildTimelineLanes() {
+  std::vector<ui::TimelineLane> lanes;
+  ui::TimelineLane lidar{tr("LiDAR"), QColor(110, 180, 250), sequence_->lidarTimes(), {}};
+  lanes.push_back(std::move(lidar));
+  if (video_) {
+    ui::TimelineLane v{tr("Video"), QColor(140, 220, 140), {}, {}};
+    const auto& lt = sequence_->lidarTimes();
+    const double t0 = lt.empty() ? 0.0 : lt.front();
+    const auto& idx = video_->index();
+    v.instants.reserve(static_cast<std::size_t>(idx.frameCount()));
+    for (int i = 0; i < idx.frameCount(); ++i) v.instants.push_back(t0 + idx.seconds(i));
+    lanes.push_back(std::move(v));
+  }
+  panes_.timeline->setLanes(std::move(lanes));
+}
+
+void SequenceViewController::updateInspector(int frame, double time) {
+  ui::InspectorPanel::Rows rows;
+  rows.emplace_back(tr("LiDAR frame"), QString("%1 / %2").arg(frame).arg(sequence_->lidarFrameCount()));
+  rows.emplace_back(tr("master time"), QString::number(time, 'f', 3) + " s");
+  if (frame < static_cast<int>(sequence_->lidarFrameCount()))
+    rows.emplace_back(tr("file"), QString::fromStdString(sequence_->lidarFramePath(frame).filename().string()));
+  if (video_) rows.emplace_back(tr("video frame"), QString::number(wantedVideoFrame_));
+  const auto& traj = sequence_->lidarTrajectory();
+  if (frame >= 0 && frame < static_cast<int>(traj.size())) {
+    const auto& p = traj[static_cast<std::size_t>(frame)].translation;
+    rows.emplace_back(tr("sensor"), QString("%1, %2, %3").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2));
+  }
+  panes_.inspector->setSection(tr("Frame"), rows);
+}
+
+}  // namespace s4d::app

@@ -1,0 +1,83 @@
+#pragma once
+// Keeps every pane on the playhead: when the current frame changes it loads that LiDAR
+// frame on a worker (newest request wins) and shows it, asks the video source for the
+// frame at the same master time, moves the trajectory marker and updates the inspector.
+
+#include <QImage>
+#include <QObject>
+#include <QPointer>
+#include <memory>
+
+#include "core/model/point_cloud.h"
+
+namespace s4d {
+class Sequence;
+class VideoFrameSource;
+}  // namespace s4d
+
+namespace s4d::ui {
+class ViewportWidget;
+class VideoPane;
+class TimelineWidget;
+class InspectorPanel;
+class PlaybackController;
+class PointCloudLayer;
+class TrajectoryLayer;
+class LatestRequestWorker;
+}  // namespace s4d::ui
+
+namespace s4d::app {
+
+struct StudioPanes {
+  ui::ViewportWidget* viewport = nullptr;
+  ui::VideoPane* video = nullptr;
+  ui::TimelineWidget* timeline = nullptr;
+  ui::InspectorPanel* inspector = nullptr;
+  ui::PlaybackController* playback = nullptr;
+};
+
+class SequenceViewController : public QObject {
+  Q_OBJECT
+ public:
+  SequenceViewController(const StudioPanes& panes, QObject* parent = nullptr);
+  ~SequenceViewController() override;
+
+  // The video source may be null (no video, or it failed to open: `videoProblem` says why).
+  void setSequence(std::shared_ptr<const Sequence> sequence, std::shared_ptr<VideoFrameSource> video,
+                   const QString& videoProblem = {});
+  void clear();
+
+  const Sequence* sequence() const { return sequence_.get(); }
+  // The LiDAR frame the 3D view shows now (-1 before the first one arrived).
+  int shownLidarFrame() const;
+  // The video frame that belongs to the current master time (-1 without video).
+  int videoFrameForCurrentTime() const { return wantedVideoFrame_; }
+  int videoFrameForTime(double masterTime) const;
+  ui::PointCloudLayer* lidarLayer() const { return lidarLayer_.get(); }
+  ui::TrajectoryLayer* trajectoryLayer() const { return trajectoryLayer_.get(); }
+  // Waits until the pending LiDAR load finished (tests only).
+  void waitForLidarIdle();
+
+ signals:
+  void lidarFrameShown(int frame);
+  void videoFrameShown(int frame);
+
+ private:
+  void onFrameChanged(int frame, double time);
+  void onCloudLoaded(int frame, std::shared_ptr<const s4d::PointCloud> cloud, QString error);
+  void onVideoFrame(int frame, QImage image, QString error);
+  void buildTimelineLanes();
+  void updateInspector(int frame, double time);
+
+  StudioPanes panes_;
+  std::shared_ptr<const Sequence> sequence_;
+  std::shared_ptr<VideoFrameSource> video_;
+  std::unique_ptr<ui::PointCloudLayer> lidarLayer_;
+  std::unique_ptr<ui::TrajectoryLayer> trajectoryLayer_;
+  std::unique_ptr<ui::LatestRequestWorker> cloudWorker_;
+  int wantedVideoFrame_ = -1;
+  int wantedLidarFrame_ = -1;
+  bool cameraInitialized_ = false;
+};
+
+}  // namespace s4d::app

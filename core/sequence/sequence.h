@@ -1,0 +1,70 @@
+#pragma once
+// A sequence folder opened for review: its layout, per-stream timestamps and summaries,
+// and lazy, cached access to the big data (LiDAR frames). Opening reads names and small
+// files only; frames are loaded on demand. Thread-safe for concurrent frame loads.
+
+#include <filesystem>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/base/job.h"
+#include "core/model/point_cloud.h"
+#include "core/model/pose.h"
+#include "core/sequence/sequence_layout.h"
+#include "core/sequence/stream_summary.h"
+
+namespace s4d {
+
+struct SequenceOpenOptions {
+  std::size_t frameCacheBytes = 512ull << 20;  // decoded LiDAR frames kept in memory
+};
+
+class Sequence {
+ public:
+  // Throws FormatError when the folder cannot be read at all; problems with single
+  // streams are reported in summaries() instead, so a partial sequence still opens.
+  static std::shared_ptr<Sequence> open(const std::filesystem::path& root,
+                                        const SequenceOpenOptions& options = {},
+                                        JobContext* job = nullptr);
+
+  const SequenceLayout& layout() const { return layout_; }
+  const std::string& name() const { return layout_.name; }
+
+  // LiDAR frames ordered by the time in their names (the master clock).
+  std::size_t lidarFrameCount() const { return lidarTimes_.size(); }
+  const std::vector<double>& lidarTimes() const { return lidarTimes_; }
+  const std::filesystem::path& lidarFramePath(std::size_t index) const { return lidarFiles_.at(index); }
+  // Loads (or returns the cached) frame; throws FormatError for a bad file.
+  std::shared_ptr<const PointCloud> lidarFrame(std::size_t index) const;
+
+  const Trajectory& lidarTrajectory() const { return trajectory_; }
+
+  const std::vector<StreamSummary>& summaries() const { return summaries_; }
+  // A JSON object describing every stream (for `info --json`).
+  std::string summaryJson() const;
+  // Human-readable multi-line summary (for `info`).
+  std::string summaryText() const;
+
+ private:
+  Sequence() = default;
+  void scanLidar(JobContext& job);
+  void readTrajectory();
+  void summarizeOthers();
+
+  SequenceLayout layout_;
+  SequenceOpenOptions options_;
+  std::vector<double> lidarTimes_;
+  std::vector<std::filesystem::path> lidarFiles_;
+  Trajectory trajectory_;
+  std::vector<StreamSummary> summaries_;
+
+  // LRU cache of decoded frames, bounded in bytes.
+  mutable std::mutex cacheMutex_;
+  mutable std::list<std::pair<std::size_t, std::shared_ptr<const PointCloud>>> cache_;
+  mutable std::size_t cacheBytes_ = 0;
+};
+
+}  // namespace s4d

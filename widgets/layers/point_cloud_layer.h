@@ -1,0 +1,55 @@
+#pragma once
+// A point cloud drawn in the 3D view, coloured by height, intensity, ring or one colour.
+// The geometry is uploaded when set; changing only the colour mode re-colours in place.
+
+#include <QColor>
+#include <QString>
+#include <vtkSmartPointer.h>
+
+#include "core/model/point_cloud.h"
+
+class vtkActor;
+class vtkPolyData;
+class vtkPolyDataMapper;
+class vtkRenderer;
+
+namespace s4d::ui {
+
+class PointCloudLayer {
+ public:
+  enum class ColourBy { Height, Intensity, Ring, Solid };
+
+  PointCloudLayer(vtkRenderer* renderer, QString name);
+  ~PointCloudLayer();
+
+  // `tag` identifies what is shown (a frame index), for tests and the inspector.
+  void setCloud(const PointCloud& cloud, int tag = -1);
+  void clear();
+  void setColourBy(ColourBy mode);
+  void setSolidColour(const QColor& colour);
+  void setPointSize(float pixels);
+  void setVisible(bool visible);
+
+  bool visible() const;
+  int tag() const { return tag_; }
+  std::size_t pointCount() const { return count_; }
+  const QString& name() const { return name_; }
+  vtkActor* actor() const;
+
+ private:
+  void recolour();
+
+  vtkRenderer* renderer_;
+  QString name_;
+  vtkSmartPointer<vtkPolyData> data_;
+  vtkSmartPointer<vtkPolyDataMapper> mapper_;
+  vtkSmartPointer<vtkActor> actor_;
+  std::vector<float> intensity_;
+  std::vector<std::uint16_t> ring_;
+  ColourBy mode_ = ColourBy::Height;
+  QColor solid_ = QColor(230, 230, 230);
+  std::size_t count_ = 0;
+  int tag_ = -1;
+};
+
+}  // namespace s4d::ui

@@ -1,0 +1,56 @@
+#pragma once
+// The studio's 3D view. It picks a rendering backend from the platform (see
+// ../shared/DESIGN.md): an OpenGL widget on xcb, VTK offscreen rendering into an image when
+// Qt has no OpenGL widgets but an X display exists, and a placeholder otherwise. Layers add
+// their actors to renderer() whatever the backend, so the data side is testable anywhere.
+
+#include <QImage>
+#include <QWidget>
+#include <vtkSmartPointer.h>
+
+class vtkRenderer;
+class vtkRenderWindow;
+class vtkRenderWindowInteractor;
+class QLabel;
+
+namespace s4d::ui {
+
+class VtkGlWidget;
+class VtkOffscreenWidget;
+
+class ViewportWidget : public QWidget {
+  Q_OBJECT
+ public:
+  enum class Backend { OpenGL, Offscreen, Placeholder };
+  enum class ViewDirection { Top, Front, Side };
+
+  // The backend this process can use: decided by QGuiApplication::platformName() and
+  // whether an X display can be opened.
+  static Backend chooseBackend();
+  static QString backendName(Backend backend);
+
+  explicit ViewportWidget(QWidget* parent = nullptr);
+  ViewportWidget(Backend backend, QWidget* parent);
+
+  Backend backend() const { return backend_; }
+  vtkRenderer* renderer() const;
+  vtkRenderWindow* renderWindow() const;          // null for the placeholder
+  vtkRenderWindowInteractor* interactor() const;  // null for the placeholder
+  QWidget* surfaceWidget() const { return surface_; }
+
+  void requestRender();
+  void resetCamera();
+  void setViewDirection(ViewDirection direction);
+  // The last rendered image (for tests and screenshots); null for the placeholder.
+  QImage grabImage();
+
+ private:
+  Backend backend_;
+  vtkSmartPointer<vtkRenderer> renderer_;
+  VtkGlWidget* gl_ = nullptr;
+  VtkOffscreenWidget* offscreen_ = nullptr;
+  QLabel* placeholder_ = nullptr;
+  QWidget* surface_ = nullptr;
+};
+
+}  // namespace s4d::ui
