@@ -75,7 +75,9 @@ void checkProject(const std::filesystem::path& file, const std::set<std::int64_t
   UndoStack stack(store);
   const std::int64_t present = store.count("crash");
   // Every acknowledged edit survived; edits are numbered 0..present-1 without holes.
-  if (!acked.empty()) EXPECT_GT(present, *acked.rbegin());
+  if (!acked.empty()) {
+    EXPECT_GT(present, *acked.rbegin());
+  }
   for (std::int64_t i : acked) EXPECT_EQ(store.get("crash", key(i)), value(i)) << i;
   // Nothing half-applied: both halves of every edit, and one history step per edit.
   EXPECT_EQ(store.count("crash.pair"), present);

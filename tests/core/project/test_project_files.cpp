@@ -193,7 +193,9 @@ TEST(ProjectFiles, TruncatedProjectIsAClearError) {
 TEST(ProjectFiles, MissingFileWithoutCreateIsAClearError) {
   test::TempDir dir;
   try {
-    ProjectStore store(dir / "none.s4dproj", {.createIfMissing = false});
+    ProjectOpenOptions options;
+    options.createIfMissing = false;
+    ProjectStore store(dir / "none.s4dproj", options);
     FAIL();
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("no such project file"), std::string::npos);
