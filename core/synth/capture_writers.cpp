@@ -1,5 +1,4 @@
 // Label pickle, dataset_params.json, IMU files and ground_truth/ of a synthetic capture.
-// The label pickle is built here on core/pickle (core/labels had no writer yet).
 
 #include <cmath>
 #include <cstdio>
@@ -11,26 +10,14 @@
 #include "core/base/file_util.h"
 #include "core/body/lbs.h"
 #include "core/formats/bvh.h"
+#include "core/labels/labels.h"
 #include "core/npz/npz.h"
-#include "core/pickle/array.h"
-#include "core/pickle/dict.h"
-#include "core/pickle/pickle_writer.h"
 #include "core/synth/capture_record.h"
 #include "core/synth/generator.h"
 
 namespace s4d::synth {
 namespace fs = std::filesystem;
 namespace {
-using py::Array;
-using py::Dict;
-using py::Value;
-
-Value arr(std::vector<std::int64_t> shape, const std::vector<double>& v) {
-  return Value(Array::fromValues<double>(std::move(shape), v));
-}
-Value arr32(std::vector<std::int64_t> shape, const std::vector<float>& v) {
-  return Value(Array::fromValues<float>(std::move(shape), v));
-}
 std::vector<double> flatPoses(const std::vector<TrueBodyFrame>& f) {
   std::vector<double> out;
   out.reserve(f.size() * 72);
@@ -41,17 +28,6 @@ std::vector<double> flatTrans(const std::vector<TrueBodyFrame>& f) {
   std::vector<double> out;
   for (const auto& x : f) out.insert(out.end(), {x.trans.x(), x.trans.y(), x.trans.z()});
   return out;
-}
-std::vector<double> matrixValues(const Eigen::Matrix4d& m) {
-  std::vector<double> v;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) v.push_back(m(r, c));
-  return v;
-}
-Value listOf(const std::vector<double>& v) {
-  py::List l;
-  for (double x : v) l.emplace_back(x);
-  return Value::list(std::move(l));
 }
 Eigen::Isometry3d worldToLidar(const TimedPose& p) {
   return p.isometry().inverse();
@@ -95,91 +71,71 @@ void writeJson(const fs::path& path, const nlohmann::json& j) {
 
 void writeLabelsPickle(const fs::path& path, const CaptureRecord& r) {
   const auto n = static_cast<std::int64_t>(r.lidarCaptureTimes.size());
-  Dict root;
-  py::List frameNum;
-  for (std::int64_t i = 0; i < n; ++i) frameNum.emplace_back(i);
-  root.set("frame_num", Value::list(std::move(frameNum)));
-  root.set("framerate", r.options.lidarRate);
-  root.set("total_frames", n);
+  labels::Labels L;
+  for (std::int64_t i = 0; i < n; ++i) L.frameNum.push_back(i);
+  L.framerate = r.options.lidarRate;
+  L.totalFrames = n;
 
-  std::vector<double> traj;
+  labels::FirstPerson& fp = L.firstPerson;
   for (const auto& p : r.lidarTrajectory)
-    traj.insert(traj.end(),
-                {double(p.frameId), p.translation.x(), p.translation.y(), p.translation.z(),
-                 p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w(), p.time});
-  const std::vector<double> b1(r.scannerBetas.begin(), r.scannerBetas.end());
-  const std::vector<double> b2(r.betas.begin(), r.betas.end());
-  Dict first;
-  first.set("lidar_traj", arr({n, 9}, traj));
-  first.set("pose", arr({n, 72}, flatPoses(r.scanner)));
-  first.set("mocap_trans", arr({n, 3}, flatTrans(r.scanner)));
-  first.set("beta", arr({10}, b1));
-  first.set("gender", "male");
-  root.set("first_person", Value(std::move(first)));
+    fp.lidarTraj.push_back({double(p.frameId), p.translation.x(), p.translation.y(),
+                            p.translation.z(), p.rotation.x(), p.rotation.y(), p.rotation.z(),
+                            p.rotation.w(), p.time});
+  auto fill = [&](SmplMotion& m, const std::vector<TrueBodyFrame>& frames,
+                  const std::array<double, 10>& betas) {
+    for (const auto& f : frames) {
+      m.poses.push_back(f.pose);
+      m.trans.push_back(f.trans);
+    }
+    m.betas = betas;
+    m.gender = "male";
+    m.framerate = r.options.lidarRate;
+  };
+  fill(fp.motion, r.scanner, r.scannerBetas);
 
+  // Before optimization: the IMU's view (no opt_pose).
+  labels::SecondPerson& sp = L.secondPerson;
   const std::vector<TrueBodyFrame> imu = imuAtLidar(r);
-  Dict second;
-  second.set("beta", arr({10}, b2));
-  second.set("gender", "male");
-  second.set("pose", arr({n, 72}, flatPoses(imu)));
-  second.set("mocap_trans", arr({n, 3}, flatTrans(imu)));
-  second.set("trans", arr({n, 3}, flatTrans(imu)));
-  py::List clouds, pointFrames;
+  fill(sp.motion, imu, r.betas);
+  sp.trans = sp.motion.trans;
   for (std::int64_t i = 0; i < n; ++i) {
-    const auto& pts = r.humanPoints[i];
-    if (pts.empty()) continue;
-    std::vector<float> flat;
-    flat.reserve(pts.size() * 3);
-    for (const auto& p : pts) flat.insert(flat.end(), {p.x(), p.y(), p.z()});
-    clouds.push_back(arr32({static_cast<std::int64_t>(pts.size()), 3}, flat));
-    pointFrames.emplace_back(i);
+    if (r.humanPoints[i].empty()) continue;
+    sp.pointClouds.push_back(r.humanPoints[i]);
+    sp.pointFrame.push_back(i);
   }
-  second.set("point_clouds", Value::list(std::move(clouds)));
-  second.set("point_frame", Value::list(std::move(pointFrames)));
-  root.set("second_person", Value(std::move(second)));
 
-  const CameraIntrinsics& k = r.rig.intrinsics;
-  Dict rgb;
-  rgb.set("width", k.width);
-  rgb.set("height", k.height);
-  rgb.set("fps", k.fps);
-  rgb.set("intrinsics", listOf({k.fx, k.fy, k.cx, k.cy}));
-  rgb.set("dist", listOf({k.dist[0], k.dist[1], k.dist[2], k.dist[3], k.dist[4]}));
-  rgb.set("lidar2cam", arr({4, 4}, matrixValues(r.rig.lidarToCamera.matrix())));
-  root.set("RGB_info", Value(std::move(rgb)));
+  labels::RgbInfo info;
+  info.camera = r.rig.intrinsics;
+  info.lidarToCamera = r.rig.lidarToCamera.matrix();
+  L.rgbInfo = info;
 
   // Per LiDAR frame: the nearest video frame and the performer's detection in it.
   std::map<int, const SimulatedDetection*> performerDet;
   for (const auto& d : r.detections)
     if (d.truth == "performer") performerDet[d.detection.frame] = &d;
-  py::List names, stamps, boxes, skels, camPoses;
+  labels::RgbFrames frames;
   for (std::int64_t i = 0; i < n; ++i) {
-    const int j = std::clamp(nearestVideoFrame(r, r.lidarCaptureTimes[i]), 0, r.videoFrames - 1);
-    names.emplace_back(videoFrameBasename(r.videoTime(j)));
-    stamps.emplace_back(r.lidarTrajectory[i].time);
+    const int nearest = nearestVideoFrame(r, r.lidarCaptureTimes[i]);
+    const int j = std::clamp(nearest, 0, r.videoFrames - 1);
+    frames.fileBasename.push_back(videoFrameBasename(r.videoTime(j)));
+    frames.lidarTstamps.push_back(r.lidarTrajectory[i].time);
     const auto it = performerDet.find(j);
-    const bool inVideo = nearestVideoFrame(r, r.lidarCaptureTimes[i]) == j;
-    if (inVideo && it != performerDet.end()) {
+    if (nearest == j && it != performerDet.end()) {
       const Detection& d = it->second->detection;
-      boxes.push_back(listOf({d.box.x1, d.box.y1, d.box.x2, d.box.y2}));
-      std::vector<double> kp;
-      for (const auto& p : d.keypoints) kp.insert(kp.end(), {p.x, p.y, p.confidence});
-      skels.push_back(d.hasKeypoints ? arr({17, 3}, kp) : Value::list());
+      frames.bbox.push_back(d.box);
+      if (d.hasKeypoints)
+        frames.skel2d.push_back(d.keypoints);
+      else
+        frames.skel2d.push_back(std::nullopt);
     } else {
-      boxes.push_back(Value::list());
-      skels.push_back(Value::list());
+      frames.bbox.push_back(std::nullopt);
+      frames.skel2d.push_back(std::nullopt);
     }
     const Eigen::Isometry3d cam = r.rig.lidarToCamera * worldToLidar(r.lidarTrajectory[i]);
-    camPoses.push_back(arr({4, 4}, matrixValues(cam.matrix())));
+    frames.camPose.push_back(cam.matrix());
   }
-  Dict frames;
-  frames.set("file_basename", Value::list(std::move(names)));
-  frames.set("lidar_tstamps", Value::list(std::move(stamps)));
-  frames.set("bbox", Value::list(std::move(boxes)));
-  frames.set("skel_2d", Value::list(std::move(skels)));
-  frames.set("cam_pose", Value::list(std::move(camPoses)));
-  root.set("RGB_frames", Value(std::move(frames)));
-  py::writePickle(path, Value(std::move(root)));
+  L.rgbFrames = std::move(frames);
+  labels::writeLabels(path, L);
 }
 
 void writeDatasetParams(const fs::path& path, const CaptureRecord& r) {
