@@ -4,5 +4,6 @@
 namespace s4d::cli {
 
 void registerInfoCommand();
+void registerSynthCommand();
 
 }  // namespace s4d::cli
