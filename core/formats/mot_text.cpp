@@ -40,12 +40,13 @@ void appendRecord(std::string& out, const MotRecord& r, const MotWriteOptions& o
   out += options.crlf ? "\r\n" : "\n";
 }
 
-}  // namespace
-
-std::vector<MotRecord> readMotRecords(const std::filesystem::path& path) {
+// Calls onRecord(const MotRecord&) per data line. `reserve(n)` gets an upper bound of the
+// record count first, so callers allocate once (a Detection is ~0.5 KB).
+template <typename Reserve, typename OnRecord>
+void parseMot(const std::filesystem::path& path, Reserve&& reserve, OnRecord&& onRecord) {
   const std::string content = readFileText(path);
   text::LineCursor cursor(content, path.string());
-  std::vector<MotRecord> records;
+  reserve(static_cast<std::size_t>(std::count(content.begin(), content.end(), '\n')) + 1);
   std::vector<std::string_view> fields;
   std::string_view line;
   while (cursor.next(line)) {
@@ -58,12 +59,13 @@ std::vector<MotRecord> readMotRecords(const std::filesystem::path& path) {
           std::to_string(fields.size()));
     double v[10] = {0, 0, 0, 0, 0, 0, 1.0, -1.0, -1.0, -1.0};
     for (std::size_t c = 0; c < fields.size(); ++c) {
+      if (text::parseDouble(fields[c], v[c]) && std::isfinite(v[c])) continue;
       const std::string where =
           std::string(kColumnNames[c]) + " (column " + std::to_string(c + 1) + ")";
       if (fields[c].empty()) cursor.fail(where + " is empty");
       if (!text::parseDouble(fields[c], v[c]))
         cursor.fail(where + " '" + std::string(fields[c]) + "' is not a number");
-      if (!std::isfinite(v[c])) cursor.fail(where + " is not finite");
+      cursor.fail(where + " is not finite");
     }
     MotRecord r;
     r.columnCount = static_cast<int>(fields.size());
@@ -75,16 +77,25 @@ std::vector<MotRecord> readMotRecords(const std::filesystem::path& path) {
     r.detection.box = Box2d{v[2], v[3], v[2] + v[4], v[3] + v[5]};
     r.detection.score = v[6];
     r.extra = {v[7], v[8], v[9]};
-    records.push_back(r);
+    onRecord(r);
   }
+}
+
+}  // namespace
+
+std::vector<MotRecord> readMotRecords(const std::filesystem::path& path) {
+  std::vector<MotRecord> records;
+  parseMot(
+      path, [&](std::size_t n) { records.reserve(n); },
+      [&](const MotRecord& r) { records.push_back(r); });
   return records;
 }
 
 std::vector<Detection> readMot(const std::filesystem::path& path) {
-  std::vector<MotRecord> records = readMotRecords(path);
   std::vector<Detection> out;
-  out.reserve(records.size());
-  for (MotRecord& r : records) out.push_back(r.detection);
+  parseMot(
+      path, [&](std::size_t n) { out.reserve(n); },
+      [&](const MotRecord& r) { out.push_back(r.detection); });
   return out;
 }
 

@@ -1,7 +1,10 @@
 #include "core/formats/trajectory_io.h"
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +12,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file_util.h"
+#include "core/base/limits.h"
 #include "core/base/log.h"
 #include "core/formats/text_lines.h"
 
@@ -279,13 +283,18 @@ Trajectory readCaptureTimePoses(const std::filesystem::path& path,
 }
 
 TrajectoryFormat detectTrajectoryFormat(const std::filesystem::path& path) {
-  const std::string content = readFileText(path);
-  text::LineCursor cursor(content, path.string());
+  // Only the first data line matters: stream it instead of loading the whole file.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  std::string raw;
   std::vector<std::string_view> tokens;
-  std::string_view line;
-  while (cursor.next(line)) {
-    if (text::isBlankOrComment(line, '#')) continue;
-    text::splitWhitespace(line, tokens);
+  int lineNumber = 0;
+  while (std::getline(in, raw)) {
+    ++lineNumber;
+    if (raw.size() > limits::kMaxTextLineBytes)
+      throw FormatError(path.string(), "line " + std::to_string(lineNumber) + " is too long");
+    if (text::isBlankOrComment(raw, '#')) continue;
+    text::splitWhitespace(raw, tokens);
     std::int64_t frameId = 0;
     double time = 0;
     if (tokens.size() == 9 && text::parseInt64(tokens[0], frameId))
@@ -294,8 +303,10 @@ TrajectoryFormat detectTrajectoryFormat(const std::filesystem::path& path) {
     if (tokens.size() == 12) return TrajectoryFormat::Kitti;
     if (tokens.size() == 13 && parseCaptureTime(tokens[0], time))
       return TrajectoryFormat::CaptureTimePose;
-    cursor.fail("not a known trajectory layout (" + std::to_string(tokens.size()) +
-                " columns; expected SLOPER4D 9, TUM 8, KITTI 12 or capture-time 13)");
+    throw FormatError(path.string(),
+                      "line " + std::to_string(lineNumber) + ": not a known trajectory layout (" +
+                          std::to_string(tokens.size()) +
+                          " columns; expected SLOPER4D 9, TUM 8, KITTI 12 or capture-time 13)");
   }
   throw FormatError(path.string(), "no trajectory lines (empty or only comments)");
 }
