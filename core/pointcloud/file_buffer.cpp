@@ -13,30 +13,49 @@
 
 namespace s4d {
 
-FileBuffer readFileBuffer(const std::filesystem::path& path) {
+int openForReading(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
-  struct FdCloser {
-    int fd;
-    ~FdCloser() { ::close(fd); }
-  } closer{fd};
+  return fd;
+}
+
+void closeFile(int fd) {
+  ::close(fd);
+}
+
+std::size_t regularFileSize(const std::filesystem::path& path, int fd) {
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))
     throw FormatError(path.string(), "not a regular file");
-  FileBuffer buf;
-  buf.size = static_cast<std::size_t>(st.st_size);
-  limits::checkAllocation(path.string(), buf.size, 1, "file size");
-  buf.data.reset(new std::uint8_t[buf.size == 0 ? 1 : buf.size]);
+  const auto size = static_cast<std::size_t>(st.st_size);
+  limits::checkAllocation(path.string(), size, 1, "file size");
+  return size;
+}
+
+std::size_t readAll(const std::filesystem::path& path, int fd, std::uint8_t* out,
+                    std::size_t size) {
   std::size_t done = 0;
-  while (done < buf.size) {
-    const ssize_t n = ::read(fd, buf.data.get() + done, buf.size - done);
+  while (done < size) {
+    const ssize_t n = ::read(fd, out + done, size - done);
     if (n < 0 && errno == EINTR) continue;
     if (n < 0)
       throw FormatError(path.string(), std::string("read failed: ") + std::strerror(errno));
     if (n == 0) break;  // file shrank while reading
     done += static_cast<std::size_t>(n);
   }
-  buf.size = done;
+  return done;
+}
+
+FileBuffer readFileBuffer(const std::filesystem::path& path) {
+  const int fd = openForReading(path);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  FileBuffer buf;
+  const std::size_t size = regularFileSize(path, fd);
+  buf.data.reset(new std::uint8_t[size == 0 ? 1 : size]);
+  buf.size = readAll(path, fd, buf.data.get(), size);
   return buf;
 }
 

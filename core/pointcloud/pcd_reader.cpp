@@ -8,6 +8,7 @@
 #include "core/pointcloud/file_buffer.h"
 #include "core/pointcloud/lzf.h"
 #include "core/pointcloud/pcd_ascii.h"
+#include "core/pointcloud/scratch_buffer.h"
 
 namespace s4d {
 namespace {
@@ -60,12 +61,12 @@ void decodeCompressed(const std::string& name, const PcdHeader& h, const std::ui
     resizeCloudFor(map, 0, cloud);
     return;
   }
-  std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[uncompressed]);
-  if (!lzfDecompress(data + 8, compressed, raw.get(), uncompressed))
+  ScratchBuffer raw(uncompressed);
+  if (!lzfDecompress(data + 8, compressed, raw.data(), uncompressed))
     throw FormatError(name, "binary_compressed data is corrupt (LZF stream does not decode to " +
                                 std::to_string(uncompressed) + " bytes)");
   resizeCloudFor(map, h.points, cloud);
-  fillCloud(map, raw.get(), 0, h.points, cloud, 0);
+  fillCloud(map, raw.data(), 0, h.points, cloud, 0);
 }
 
 }  // namespace
@@ -97,8 +98,9 @@ PcdReadResult decodePcd(const std::string& name, const std::uint8_t* data, std::
 }
 
 PcdReadResult readPcd(const std::filesystem::path& path, const PcdReadOptions& options) {
-  const FileBuffer file = readFileBuffer(path);
-  return decodePcd(path.string(), file.begin(), file.size, options);
+  return withFileBytes(path, [&](const std::uint8_t* data, std::size_t size) {
+    return decodePcd(path.string(), data, size, options);
+  });
 }
 
 }  // namespace s4d

@@ -209,14 +209,16 @@ PointCloud decodePly(const std::string& name, const std::uint8_t* data, std::siz
 }
 
 PointCloud readPlyCloud(const std::filesystem::path& path) {
-  const FileBuffer file = readFileBuffer(path);
-  return decodePly(path.string(), file.begin(), file.size, nullptr);
+  return withFileBytes(path, [&](const std::uint8_t* data, std::size_t size) {
+    return decodePly(path.string(), data, size, nullptr);
+  });
 }
 
 TriangleMesh readPlyMesh(const std::filesystem::path& path) {
-  const FileBuffer file = readFileBuffer(path);
   TriangleMesh mesh;
-  PointCloud cloud = decodePly(path.string(), file.begin(), file.size, &mesh.faces);
+  PointCloud cloud = withFileBytes(path, [&](const std::uint8_t* data, std::size_t size) {
+    return decodePly(path.string(), data, size, &mesh.faces);
+  });
   mesh.vertices = std::move(cloud.xyz);
   mesh.colors = std::move(cloud.rgb);
   return mesh;
