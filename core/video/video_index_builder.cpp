@@ -172,7 +172,18 @@ void seekToStart(AVFormatContext* fmt, int stream, AVCodecContext* dec) {
 }
 
 // Reads every packet of the stream once (other streams are skipped, nothing is decoded).
-std::vector<PacketInfo> scanPackets(AVFormatContext* fmt, int stream, const std::string& file) {
+// Progress of a scan by file position; checks for cancellation every few hundred packets.
+void reportScan(JobContext& job, AVFormatContext* fmt, std::int64_t pos, std::size_t count,
+                double begin, double end, const char* stage) {
+  if (count % 256 != 0) return;
+  job.throwIfCancelled();
+  const std::int64_t size = avio_size(fmt->pb);
+  if (size > 0 && pos >= 0)
+    job.reportProgress(begin + (end - begin) * std::min(1.0, double(pos) / double(size)), stage);
+}
+
+std::vector<PacketInfo> scanPackets(AVFormatContext* fmt, int stream, const std::string& file,
+                                    JobContext& job, double begin, double end) {
   std::vector<AVDiscard> saved(fmt->nb_streams);
   for (unsigned i = 0; i < fmt->nb_streams; ++i) {
     saved[i] = fmt->streams[i]->discard;
@@ -191,6 +202,13 @@ std::vector<PacketInfo> scanPackets(AVFormatContext* fmt, int stream, const std:
       p.key = (pkt->flags & AV_PKT_FLAG_KEY) != 0;
       p.discard = (pkt->flags & AV_PKT_FLAG_DISCARD) != 0;
       packets.push_back(p);
+      try {
+        reportScan(job, fmt, pkt->pos, packets.size(), begin, end, "indexing video");
+      } catch (...) {
+        av_packet_unref(pkt.get());
+        for (unsigned i = 0; i < fmt->nb_streams; ++i) fmt->streams[i]->discard = saved[i];
+        throw;
+      }
     }
     av_packet_unref(pkt.get());
   }
@@ -210,12 +228,12 @@ bool ptsCanOrderFrames(const std::vector<PacketInfo>& packets, AVStream* st) {
 
 // Decodes every frame once: presentation order is the decoder's output order.
 VideoIndex decodeScan(AVFormatContext* fmt, AVCodecContext* dec, int stream,
-                      const std::string& file) {
+                      const std::string& file, JobContext& job) {
   AVStream* st = fmt->streams[stream];
   log::warning(file,
                ": timestamps cannot order the frames (B-frames without composition "
                "offsets); indexing by decoding every frame once");
-  const std::vector<PacketInfo> packets = scanPackets(fmt, stream, file);
+  const std::vector<PacketInfo> packets = scanPackets(fmt, stream, file, job, 0.0, 0.2);
   std::unordered_map<std::int64_t, std::int32_t> packetByPts;
   for (std::size_t i = 0; i < packets.size(); ++i) {
     if (packets[i].pts == AV_NOPTS_VALUE || !packetByPts.emplace(packets[i].pts, i).second)
@@ -246,7 +264,9 @@ VideoIndex decodeScan(AVFormatContext* fmt, AVCodecContext* dec, int stream,
       avcodec_send_packet(dec, nullptr);
     } else if (pkt->stream_index == stream) {
       if (avcodec_send_packet(dec, pkt.get()) < 0) ++errors;
+      const std::int64_t pos = pkt->pos;
       av_packet_unref(pkt.get());
+      reportScan(job, fmt, pos, index.frames.size() + 1, 0.2, 1.0, "decoding video to index it");
     } else {
       av_packet_unref(pkt.get());
       continue;
@@ -269,20 +289,20 @@ VideoIndex decodeScan(AVFormatContext* fmt, AVCodecContext* dec, int stream,
 }  // namespace
 
 VideoIndex buildVideoIndex(AVFormatContext* fmt, AVCodecContext* dec, int stream,
-                           const std::string& file) {
+                           const std::string& file, JobContext& job) {
   AVStream* st = fmt->streams[stream];
   std::vector<PacketInfo> packets;
   const TableResult table = packetsFromSampleTable(fmt, stream, file, packets);
   if (table == TableResult::Ok)
     return assembleFromPts(packets, st, VideoIndexSource::SampleTable, file);
   if (table == TableResult::Unavailable) {
-    packets = scanPackets(fmt, stream, file);
+    packets = scanPackets(fmt, stream, file, job, 0.0, 1.0);
     if (packets.empty()) throw FormatError(file, "the video stream has no packets");
     limits::checkAllocation(file, packets.size(), sizeof(VideoFrameEntry), "video index");
     if (ptsCanOrderFrames(packets, st))
       return assembleFromPts(packets, st, VideoIndexSource::PacketScan, file);
   }
-  return decodeScan(fmt, dec, stream, file);
+  return decodeScan(fmt, dec, stream, file, job);
 }
 
 }  // namespace s4d::video_detail

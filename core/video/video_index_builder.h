@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "core/base/job.h"
 #include "core/video/video_index.h"
 
 struct AVFormatContext;
@@ -13,8 +14,9 @@ struct AVCodecContext;
 namespace s4d::video_detail {
 
 // Chooses the cheapest method that yields a trustworthy index. The demuxer is left at an
-// unspecified position and the decoder flushed: the caller seeks before decoding.
+// unspecified position and the decoder flushed: the caller seeks before decoding. Scans
+// report progress to `job` and stop with Cancelled when it is cancelled.
 VideoIndex buildVideoIndex(AVFormatContext* fmt, AVCodecContext* dec, int stream,
-                           const std::string& file);
+                           const std::string& file, JobContext& job);
 
 }  // namespace s4d::video_detail

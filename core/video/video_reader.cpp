@@ -119,7 +119,9 @@ void VideoReader::Impl::loadOrBuildIndex() {
       return;
     }
   }
-  index = video_detail::buildVideoIndex(fmt.get(), dec.get(), stream, file);
+  NullJobContext noJob;
+  index = video_detail::buildVideoIndex(fmt.get(), dec.get(), stream, file,
+                                        options.job ? *options.job : noJob);
   if (index.frames.empty()) throw FormatError(file, "the video stream has no frames");
   if (!options.indexCache.empty()) {
     try {

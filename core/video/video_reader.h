@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "core/base/job.h"
 #include "core/model/image.h"
 #include "core/video/video_index.h"
 
@@ -22,6 +23,9 @@ struct VideoReaderOptions {
   // Frames the decoder flags as damaged (corrupt data concealed, references missing) raise a
   // FormatError by default; true returns them anyway, with a logged warning.
   bool acceptDamagedFrames = false;
+  // Progress and cancellation of a slow index build (packet or decode scan of a file without
+  // a usable sample table); nullptr = none. Must outlive the constructor call only.
+  JobContext* job = nullptr;
 };
 
 struct VideoInfo {

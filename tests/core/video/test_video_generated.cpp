@@ -194,3 +194,56 @@ TEST(VideoReader, H265InMp4SeeksExactly) {
   EXPECT_EQ(reader.info().indexSource, VideoIndexSource::SampleTable);
   expectExactRandomAccess(reader, 90);
 }
+
+TEST(VideoReader, RotationMetadataIsReported) {
+  test::TempDir dir("video");
+  const auto plain = writePatternVideo(dir / "plain.mp4", 10);
+  const auto rotated = dir / "rotated.mp4";
+  ASSERT_TRUE(test::runFfmpeg("-i '" + plain.string() + "' -c copy -metadata:s:v:0 rotate=90 '" +
+                              rotated.string() + "'"));
+  EXPECT_EQ(VideoReader(plain).info().rotationDegrees, 0.0);
+  VideoReader reader(rotated);
+  // FFmpeg 5.1 stores this tag as a display matrix that ffprobe shows as rotation=90
+  // (counter-clockwise); the ffmpeg CLI's autorotate turns frame 1's left band (bit 0) to
+  // the bottom: a 90 degree counter-clockwise turn, i.e. 270 degrees clockwise.
+  EXPECT_EQ(reader.info().rotationDegrees, 270.0);
+  EXPECT_EQ(reader.info().width, kW);  // pictures stay as coded; the GUI rotates for display
+  EXPECT_EQ(test::readPattern(reader.frame(7)), 7);
+}
+
+namespace {
+struct RecordingJob : JobContext {
+  double maxProgress = 0;
+  int reports = 0;
+  bool cancelAt50 = false;
+  bool cancelled = false;
+  void reportProgress(double f, std::string_view) override {
+    maxProgress = std::max(maxProgress, f);
+    ++reports;
+    if (cancelAt50 && f >= 0.5) cancelled = true;
+  }
+  bool isCancelled() const override { return cancelled; }
+};
+}  // namespace
+
+TEST(VideoReader, PacketScanReportsProgressAndCanBeCancelled) {
+  test::TempDir dir("video");
+  const auto file = dir / "long.mkv";
+  ASSERT_TRUE(
+      test::runFfmpeg("-f lavfi -i testsrc=size=64x64:rate=30 -frames:v 2000 -c:v mpeg4 "
+                      "-g 30 '" +
+                      file.string() + "'"));
+  RecordingJob job;
+  VideoReaderOptions o;
+  o.job = &job;
+  VideoReader reader(file, o);
+  EXPECT_EQ(reader.frameCount(), 2000);
+  EXPECT_EQ(reader.info().indexSource, VideoIndexSource::PacketScan);
+  EXPECT_GT(job.reports, 3);
+  EXPECT_GT(job.maxProgress, 0.8);
+  EXPECT_LE(job.maxProgress, 1.0);
+  RecordingJob cancelling;
+  cancelling.cancelAt50 = true;
+  o.job = &cancelling;
+  EXPECT_THROW(VideoReader(file, o), Cancelled);
+}
