@@ -7,7 +7,10 @@
 // the stack reloads the history through a CommandRegistry, so undo works across restarts.
 // Pushing after undo drops the redo branch, in memory and in the store.
 //
-// One UndoStack per store; call it from the thread that owns the store.
+// One UndoStack per store; call it from the thread that owns the store. Pushing inside an
+// outer ProjectStore::Transaction (a bulk import) is allowed and fast, but then the edits are
+// durable only at the outer commit, and that outer transaction must not be rolled back: the
+// stack in memory would no longer match the store (reopen to resynchronise).
 
 #include <cstddef>
 #include <cstdint>

@@ -190,6 +190,22 @@ TEST(ProjectFiles, TruncatedProjectIsAClearError) {
   }
 }
 
+TEST(ProjectFiles, GarbageWalLeftByACrashIsIgnored) {
+  test::TempDir dir;
+  const auto file = dir / "p.s4dproj";
+  {
+    ProjectStore store(file);
+    store.put("sync.peak", "lidar/0", "2.5");
+  }  // closed cleanly: checkpointed, the WAL is gone
+  std::mt19937 rng(7);
+  std::string garbage(64 * 1024, '\0');
+  for (auto& b : garbage) b = static_cast<char>(rng());
+  writeFileAtomic(file.string() + "-wal", garbage);
+  ProjectStore store(file);
+  EXPECT_EQ(store.get("sync.peak", "lidar/0"), "2.5");
+  EXPECT_EQ(store.integrityCheck(), "ok");
+}
+
 TEST(ProjectFiles, MissingFileWithoutCreateIsAClearError) {
   test::TempDir dir;
   try {

@@ -258,6 +258,42 @@ TEST(UndoStack, UnknownCommandTypeInHistoryIsAClearErrorOrDiscarded) {
   EXPECT_TRUE(stack.undo());
 }
 
+TEST(UndoStack, LyingOrGarbledHistoryIsAClearError) {
+  test::TempDir dir;
+  const auto file = dir / "p.s4dproj";
+  auto expectLoadFails = [&](const std::string& part) {
+    try {
+      ProjectStore store(file);
+      UndoStack stack(store);
+      FAIL() << "expected FormatError mentioning " << part;
+    } catch (const FormatError& e) {
+      EXPECT_EQ(e.file(), file.string());
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  {
+    ProjectStore store(file);
+    UndoStack stack(store);
+    stack.push(setPeak("a", 1));
+    stack.push(setPeak("a", 2));
+    HistoryTable(store).saveState({7, std::nullopt});  // claims 7 applied steps
+  }
+  expectLoadFails("outside its entries");
+  {
+    ProjectStore store(file);
+    HistoryTable(store).saveState({2, std::nullopt});
+    HistoryTable(store).update({2, SetAnnotationCommand::kTypeName, "Move", "{\"kind\": [1,"});
+  }
+  expectLoadFails("undo history entry 2");
+  {
+    ProjectStore store(file);
+    HistoryTable(store).eraseAfter(1);
+    HistoryTable(store).insert(
+        {3, SetAnnotationCommand::kTypeName, "Move", setPeak("a", 3)->toJson()});
+  }
+  expectLoadFails("gap before entry 3");
+}
+
 TEST(UndoStack, CommandsRoundTripThroughTheRegistry) {
   SetFrameItemCommand box("track.box", 3, 40, R"({"box":[1,2,3,4]})", "Move box", "drag");
   const auto copy = CommandRegistry::global().create(box.typeName(), box.toJson());
