@@ -256,7 +256,7 @@ BvhMotion parseBvh(std::string_view text, const std::string& sourceName, JobCont
 }
 
 BvhMotion readBvh(const std::filesystem::path& path, JobContext* job) {
-  const std::string content = readFileText(path);
+  const std::string content = text::readTextFile(path);
   return parseBvh(content, path.string(), job);
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file_util.h"
+#include "core/formats/text_lines.h"
 
 namespace s4d {
 
@@ -187,7 +188,7 @@ CocoCategory readCategory(const Reader& r, const Json& c, const std::string& pat
 CocoKeypointsFile readCocoKeypoints(const std::filesystem::path& path,
                                     const CocoReadOptions& options) {
   const Reader r(path.string());
-  const Json root = r.parse(readFileText(path));
+  const Json root = r.parse(text::readTextFile(path));
   CocoKeypointsFile out;
   const Json& images = r.array(r.member(root, "", "images"), "images");
   std::vector<std::int64_t> ids;
@@ -243,7 +244,7 @@ CocoKeypointsFile readCocoKeypoints(const std::filesystem::path& path,
 std::vector<CocoResult> readCocoResults(const std::filesystem::path& path,
                                         const CocoReadOptions& options) {
   const Reader r(path.string());
-  const Json root = r.parse(readFileText(path));
+  const Json root = r.parse(text::readTextFile(path));
   r.array(root, "");
   std::vector<std::int64_t> ids;
   ids.reserve(root.size());

@@ -44,7 +44,7 @@ void appendRecord(std::string& out, const MotRecord& r, const MotWriteOptions& o
 // record count first, so callers allocate once (a Detection is ~0.5 KB).
 template <typename Reserve, typename OnRecord>
 void parseMot(const std::filesystem::path& path, Reserve&& reserve, OnRecord&& onRecord) {
-  const std::string content = readFileText(path);
+  const std::string content = text::readTextFile(path);
   text::LineCursor cursor(content, path.string());
   reserve(static_cast<std::size_t>(std::count(content.begin(), content.end(), '\n')) + 1);
   std::vector<std::string_view> fields;

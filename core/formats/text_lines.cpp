@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 
 namespace s4d::text {
 
@@ -13,6 +14,13 @@ bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
 }
 }  // namespace
+
+std::string readTextFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw FormatError(path.string(), "is a directory, not a file");
+  return readFileText(path);
+}
 
 LineCursor::LineCursor(std::string_view text, std::string file)
     : text_(text), file_(std::move(file)) {}

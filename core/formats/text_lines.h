@@ -3,11 +3,16 @@
 // lines for error messages, locale-independent number parsing and compact number printing.
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace s4d::text {
+
+// readFileText with a clear FormatError for a directory (readFileText would try to allocate
+// the directory's bogus size).
+std::string readTextFile(const std::filesystem::path& path);
 
 // Walks the lines of a text held in memory. Accepts LF and CRLF line ends; line numbers
 // start at 1. Errors thrown through fail() read "<file>: line N: <problem>".

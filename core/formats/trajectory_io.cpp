@@ -53,7 +53,7 @@ void parseNumbers(const text::LineCursor& cursor, const std::vector<std::string_
 template <typename OnLine>
 void forEachDataLine(const std::filesystem::path& path, std::size_t columns, const char* layout,
                      OnLine&& onLine) {
-  const std::string content = readFileText(path);
+  const std::string content = text::readTextFile(path);
   text::LineCursor cursor(content, path.string());
   std::vector<std::string_view> tokens;
   std::string_view line;

@@ -328,3 +328,15 @@ TEST(BvhReader, ReportsProgressAndHonoursCancel) {
   job.cancel();
   EXPECT_THROW(readBvh(bvhData("cmu_01_01.bvh"), &job), Cancelled);
 }
+
+TEST(BvhReader, EveryTruncationOfARealFileIsAFormatError) {
+  const std::string text = readFileText(bvhData("mocapbank_test.bvh"));
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<std::size_t> cut(0, text.size() - 4);
+  std::vector<std::size_t> cuts = {0, 5, 9, 10, 200, 3000};
+  for (int i = 0; i < 60; ++i) cuts.push_back(cut(rng));
+  for (std::size_t n : cuts) {
+    // Cut inside the last line's final value or before: always detectably short.
+    EXPECT_THROW(parseBvh(std::string_view(text).substr(0, n), "cut.bvh"), FormatError) << n;
+  }
+}

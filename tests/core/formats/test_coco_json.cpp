@@ -217,3 +217,25 @@ TEST(CocoJson, BadJsonAndWrongTypesNameFileAndPath) {
       {"[0].image_id: expected a number, got string"});
   res("[{\"image_id\":1,\"bbox\":[1,2,-3,4],\"score\":1}]", {"[0].bbox", "negative"});
 }
+
+TEST(CocoJson, TruncatedRealFilesAreFormatErrors) {
+  test::TempDir dir;
+  const auto file = dir / "cut.json";
+  for (const char* name : {"test_coco.json", "test_coco_det_AP_H_56.json"}) {
+    const std::string text = readFileText(cocoData(name));
+    for (std::size_t n :
+         {std::size_t(0), std::size_t(1), text.size() / 3, text.size() / 2, text.size() - 2}) {
+      test::writeText(file, text.substr(0, n));
+      EXPECT_THROW(readCocoKeypoints(file), FormatError) << name << " " << n;
+      EXPECT_THROW(readCocoResults(file), FormatError) << name << " " << n;
+    }
+  }
+}
+
+TEST(CocoJson, GroundTruthIsNotAResultsFileAndViceVersa) {
+  test::expectFormatError([&] { readCocoResults(cocoData("test_coco.json")); },
+                          cocoData("test_coco.json"), {"top level", "expected an array"});
+  test::expectFormatError([&] { readCocoKeypoints(cocoData("test_coco_det_AP_H_56.json")); },
+                          cocoData("test_coco_det_AP_H_56.json"),
+                          {"top level", "expected an object"});
+}

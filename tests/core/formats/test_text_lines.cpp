@@ -5,6 +5,9 @@
 
 #include "core/base/error.h"
 #include "core/base/log.h"
+#include "core/formats/bvh.h"
+#include "core/formats/coco_json.h"
+#include "core/formats/mot_text.h"
 #include "core/formats/text_lines.h"
 #include "core/formats/trajectory_io.h"
 #include "format_test_util.h"
@@ -115,4 +118,14 @@ TEST(TrajectoryWarnings, OneWarningPerFileForFarFromUnitQuaternions) {
   EXPECT_NE(messages[0].find(file.string()), std::string::npos);
   EXPECT_NE(messages[0].find("2 quaternion(s)"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("line 2"), std::string::npos) << messages[0];
+}
+
+TEST(FormatReaders, BvhMotAndCocoRefuseADirectoryByName) {
+  test::TempDir dir;
+  const auto d = dir.path();
+  test::expectFormatError([&] { readBvh(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readMot(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readCocoKeypoints(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readCocoResults(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readBvh(d / "missing.bvh"); }, d / "missing.bvh", {"cannot open"});
 }

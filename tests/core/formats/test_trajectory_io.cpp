@@ -275,3 +275,23 @@ TEST(TrajectoryFormatDetection, RecognizesEveryRealFileAndRefusesOthers) {
   test::writeText(odd, "# only a comment\n");
   test::expectFormatError([&] { detectTrajectoryFormat(odd); }, odd, {"no trajectory lines"});
 }
+
+TEST(TrajectoryReaders, ADirectoryOrAWrongFormatIsAFormatError) {
+  test::TempDir dir;
+  EXPECT_THROW(readTumTrajectory(dir.path()), FormatError);
+  // A KITTI file read as TUM: 12 columns instead of 8, on the first line.
+  test::expectFormatError([&] { readTumTrajectory(trajData("kitti_00/KITTI_00_gt.txt")); },
+                          trajData("kitti_00/KITTI_00_gt.txt"),
+                          {"line 1", "expected 8", "found 12"});
+  test::expectFormatError(
+      [&] { readSloperTrajectory(trajData("tum_fr1_xyz/freiburg1_xyz-groundtruth.txt")); },
+      trajData("tum_fr1_xyz/freiburg1_xyz-groundtruth.txt"), {"line 4", "expected 9"});
+}
+
+TEST(TrajectoryReaders, EveryReaderRefusesADirectoryByName) {
+  test::TempDir dir;
+  const auto d = dir.path();
+  test::expectFormatError([&] { readSloperTrajectory(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readKittiTrajectory(d); }, d, {"is a directory"});
+  test::expectFormatError([&] { readCaptureTimePoses(d); }, d, {"is a directory"});
+}
