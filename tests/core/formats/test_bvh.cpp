@@ -340,3 +340,33 @@ TEST(BvhReader, EveryTruncationOfARealFileIsAFormatError) {
     EXPECT_THROW(parseBvh(std::string_view(text).substr(0, n), "cut.bvh"), FormatError) << n;
   }
 }
+
+TEST(BvhWriter, WrittenFileGivesTheSameKinematicsInNumpy) {
+  BvhMotion m;
+  const BvhChannel X = BvhChannel::Xrotation, Y = BvhChannel::Yrotation, Z = BvhChannel::Zrotation;
+  const int hips =
+      m.addJoint("Hips", -1, Eigen::Vector3d(0, 95, 0),
+                 {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition, Y, X, Z});
+  const int spine = m.addJoint("Spine", hips, Eigen::Vector3d(0, 10, 1), {X, Y, Z});
+  const int head = m.addJoint("Head", spine, Eigen::Vector3d(0, 50, 0), {Z, Y, X});
+  m.addEndSite(head, Eigen::Vector3d(0, 20, 0));
+  const int leg = m.addJoint("LeftUpLeg", hips, Eigen::Vector3d(10, -5, 0), {Y, Z, X});
+  m.addJoint("LeftLeg", leg, Eigen::Vector3d(0, -45, 0), {Z, X, Y});
+  m.frameTime = 0.05;
+  m.resizeFrames(3);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int f = 0; f < 3; ++f) {
+    double* v = m.frame(f);
+    v[0] = 100 * u(rng), v[1] = 90 + u(rng), v[2] = 100 * u(rng);
+    for (const BvhJoint& j : m.joints)
+      if (!j.endSite)
+        setBvhLocalRotation(j, Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized(), v);
+  }
+  test::TempDir dir;
+  const auto file = dir / "built.bvh";
+  BvhWriteOptions exact;
+  exact.decimals = -1;
+  writeBvh(file, m, exact);
+  expectMatchesPythonFk(file, m, 2);
+}
