@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/base/error.h"
+#include "core/body/pose_blend.h"
 #include "core/npz/npz.h"
 
 namespace s4d {
@@ -32,7 +33,16 @@ BodyModel BodyModel::load(const std::filesystem::path& path) {
                                 " (an SMPL .npz holds v_template, f, J_regressor, weights, "
                                 "shapedirs, posedirs, kintree_table)");
   auto readNumeric = [&](const char* name) {
-    NpyArray a = npz.read(name);
+    NpyArray a;
+    try {
+      a = npz.read(name);
+    } catch (const FormatError& e) {
+      if (e.problem().find("'|O'") == std::string::npos) throw;
+      throw FormatError(file, e.problem() +
+                                  "; the array is a pickled Python object (a scipy "
+                                  "sparse matrix?): save it as a dense array, e.g. "
+                                  "np.asarray(x.todense())");
+    }
     a.expectFinite();
     return a;
   };
@@ -114,6 +124,12 @@ void BodyModel::validateAndIndex() {
                                      " (parents must precede their children)");
   a_.parents[0] = -1;
 
+  posedirsPadded_.assign(std::size_t(3 * V) * kPoseFeatureStride, 0.0);
+  for (Eigen::Index r = 0; r < 3 * V; ++r)
+    for (int k = 0; k < kPoseFeatures; ++k)
+      posedirsPadded_[std::size_t(r) * kPoseFeatureStride + k] = a_.posedirs(r, k);
+  a_.posedirs.resize(0, 0);
+
   for (int j = 0; j < kJoints; ++j) {
     regressor_[j].clear();
     for (Eigen::Index v = 0; v < V; ++v)
@@ -137,6 +153,11 @@ void BodyModel::validateAndIndex() {
   }
 }
 
+BodyModel::PoseDirsView BodyModel::posedirs() const {
+  return PoseDirsView(posedirsPadded_.data(), 3 * a_.vTemplate.rows(), kPoseFeatures,
+                      Eigen::OuterStride<>(kPoseFeatureStride));
+}
+
 void BodyModel::save(const std::filesystem::path& path, bool compressed) const {
   const Eigen::Index V = a_.vTemplate.rows();
   const auto u = [](Eigen::Index n) { return static_cast<std::uint64_t>(n); };
@@ -154,7 +175,7 @@ void BodyModel::save(const std::filesystem::path& path, bool compressed) const {
   out.add("J_regressor", dense(a_.jointRegressor, {24, u(V)}));
   out.add("weights", dense(a_.weights, {u(V), 24}));
   out.add("shapedirs", dense(a_.shapedirs, {u(V), 3, kBetas}));
-  out.add("posedirs", dense(a_.posedirs, {u(V), 3, kPoseFeatures}));
+  out.add("posedirs", dense(posedirs(), {u(V), 3, kPoseFeatures}));
   std::vector<std::int64_t> kt(48);
   for (int j = 0; j < kJoints; ++j) {
     kt[j] = a_.parents[j];

@@ -32,7 +32,7 @@ class BodyModel {
     Eigen::MatrixXd jointRegressor;  // 24 x V
     Eigen::MatrixXd weights;         // V x 24, rows sum to 1
     Eigen::MatrixXd shapedirs;       // 3V x 10
-    Eigen::MatrixXd posedirs;        // 3V x 207
+    Eigen::MatrixXd posedirs;        // 3V x 207 (moved into padded storage by the model)
     std::array<int, 24> parents{};   // parents[0] = -1, parents[j] < j
   };
 
@@ -52,7 +52,13 @@ class BodyModel {
   const Eigen::MatrixXd& jointRegressor() const { return a_.jointRegressor; }
   const Eigen::MatrixXd& weights() const { return a_.weights; }
   const Eigen::MatrixXd& shapedirs() const { return a_.shapedirs; }
-  const Eigen::MatrixXd& posedirs() const { return a_.posedirs; }
+  // 3V x 207 view of the pose blend shapes (stored padded for the skinning kernel).
+  using PoseDirsView =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>, 0,
+                 Eigen::OuterStride<>>;
+  PoseDirsView posedirs() const;
+  // Row-major 3V x 208 (last column zero), as poseBlendOffsets() takes it.
+  const double* posedirsPadded() const { return posedirsPadded_.data(); }
   const std::array<int, 24>& parents() const { return a_.parents; }
   const std::string& source() const { return source_; }
 
@@ -73,6 +79,7 @@ class BodyModel {
   std::array<std::vector<SparseEntry>, 24> regressor_;
   std::vector<SparseEntry> skin_;
   std::vector<int> skinOffsets_;
+  std::vector<double> posedirsPadded_;
 };
 
 }  // namespace s4d

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "core/base/error.h"
+#include "core/body/pose_blend.h"
 
 namespace s4d {
 
@@ -108,7 +109,11 @@ BodyFrame evaluateFrame(const BodyModel& model, const ShapedBody& shaped, const 
   frame.transforms = poseJoints(model, shaped.joints, pose, trans);
   frame.joints = jointPositions(frame.transforms);
   if (withVertices) {
-    const Eigen::VectorXd offsets = model.posedirs() * poseFeatures(pose);
+    double features[kPoseFeatureStride] = {};
+    Eigen::Map<Eigen::Matrix<double, 207, 1>> featureView(features);
+    featureView = poseFeatures(pose);
+    std::vector<double> offsets(std::size_t(3) * model.vertexCount());
+    poseBlendOffsets(model.posedirsPadded(), 3 * model.vertexCount(), features, 1, offsets.data());
     skin(model, shaped, offsets.data(), frame.transforms, frame.vertices);
   }
   return frame;
@@ -126,25 +131,31 @@ MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
   if (options.withVertices) out.vertices.resize(n);
   const std::size_t batch = static_cast<std::size_t>(std::max(1, options.batchFrames));
   std::atomic<bool> stop{false};
-  std::atomic<std::size_t> done{0};
 
   auto work = [&](std::size_t begin, std::size_t end) {
-    Eigen::MatrixXd features, offsets;
+    const Eigen::Index rows = 3 * Eigen::Index(model.vertexCount());
+    std::vector<double> features, offsets;
     for (std::size_t b0 = begin; b0 < end && !stop.load(std::memory_order_relaxed); b0 += batch) {
       const std::size_t b1 = std::min(end, b0 + batch);
       if (options.withVertices) {
-        features.resize(BodyModel::kPoseFeatures, static_cast<Eigen::Index>(b1 - b0));
-        for (std::size_t f = b0; f < b1; ++f) features.col(f - b0) = poseFeatures(motion.poses[f]);
-        offsets.noalias() = model.posedirs() * features;  // one product for the whole batch
+        features.assign((b1 - b0) * kPoseFeatureStride, 0.0);
+        for (std::size_t f = b0; f < b1; ++f) {
+          Eigen::Map<Eigen::Matrix<double, 207, 1>> column(
+              &features[(f - b0) * kPoseFeatureStride]);
+          column = poseFeatures(motion.poses[f]);
+        }
+        offsets.resize((b1 - b0) * rows);
+        // One product for the whole batch.
+        poseBlendOffsets(model.posedirsPadded(), rows, features.data(), int(b1 - b0),
+                         offsets.data(), options.simd);
       }
       for (std::size_t f = b0; f < b1; ++f) {
         const JointTransforms t =
             poseJoints(model, shaped.joints, motion.poses[f], motion.trans[f]);
         out.joints[f] = jointPositions(t);
         if (options.withVertices)
-          skin(model, shaped, offsets.col(f - b0).data(), t, out.vertices[f]);
+          skin(model, shaped, &offsets[(f - b0) * rows], t, out.vertices[f]);
       }
-      done += b1 - b0;
       if (job && job->isCancelled()) stop = true;
     }
   };

@@ -59,6 +59,7 @@ struct LbsOptions {
   bool withVertices = true;  // false: joints only (cheap)
   int threads = 1;           // frames are split over this many std::threads
   int batchFrames = 32;      // frames whose pose blend shapes go through one matrix product
+  bool simd = true;          // AVX2/FMA kernel for the pose blend shapes when the CPU has it
 };
 
 struct MotionMeshes {

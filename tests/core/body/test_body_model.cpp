@@ -129,4 +129,18 @@ TEST(BodyModel, BrokenModelFilesGiveErrorsNamingFileAndArray) {
                           }),
                   "kintree_table");
   expectLoadError(dir / "absent.npz", "open");
+  // A converter that kept J_regressor as a scipy sparse matrix writes a pickled object.
+  auto good = tinyModel();
+  good.erase("J_regressor");
+  writeNpz(dir / "object_base.npz", good);
+  const auto r = test::runPython(R"(
+import numpy as np
+d = ')" + dir.path().string() + R"('
+a = dict(np.load(d + '/object_base.npz'))
+a['J_regressor'] = np.array([{'sparse': True}], dtype=object)
+np.savez(d + '/object.npz', **a)
+print('OK')
+)");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  expectLoadError(dir / "object.npz", "dense array");
 }

@@ -144,6 +144,7 @@ TEST(Lbs, MotionBatchesAndThreadsAgreeWithSingleFrames) {
   const ShapedBody s = shapeBody(m, motion.betas);
   const MotionMeshes one = evaluateMotion(m, motion, {.threads = 1, .batchFrames = 5});
   const MotionMeshes two = evaluateMotion(m, motion, {.threads = 2, .batchFrames = 8});
+  const MotionMeshes generic = evaluateMotion(m, motion, {.threads = 1, .simd = false});
   const MotionMeshes jointsOnly = evaluateMotion(m, motion, {.withVertices = false, .threads = 2});
   ASSERT_EQ(one.vertices.size(), 37u);
   EXPECT_TRUE(jointsOnly.vertices.empty());
@@ -151,6 +152,7 @@ TEST(Lbs, MotionBatchesAndThreadsAgreeWithSingleFrames) {
     const BodyFrame f = evaluateFrame(m, s, motion.poses[i], motion.trans[i]);
     EXPECT_LT((one.vertices[i] - f.vertices).cwiseAbs().maxCoeff(), 1e-12) << i;
     EXPECT_LT((two.vertices[i] - f.vertices).cwiseAbs().maxCoeff(), 1e-12) << i;
+    EXPECT_LT((generic.vertices[i] - f.vertices).cwiseAbs().maxCoeff(), 1e-12) << i;
     EXPECT_EQ(jointsOnly.joints[i], f.joints);
     EXPECT_EQ(one.joints[i], f.joints);
   }
