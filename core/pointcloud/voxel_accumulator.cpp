@@ -86,7 +86,7 @@ std::size_t VoxelAccumulator::findOrInsert(std::uint64_t key) {
     if (k == kEmpty) break;
     s = (s + 1) & mask;
   }
-  if ((used_ + 1) * 2 > keys_.size()) {  // keep the load factor under 1/2
+  if ((used_ + 1) * 4 > keys_.size() * 3) {  // load factor under 3/4: memory over probes
     grow();
     mask = keys_.size() - 1;
     s = slotOf(key, bits_);
