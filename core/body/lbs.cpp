@@ -119,22 +119,20 @@ BodyFrame evaluateFrame(const BodyModel& model, const ShapedBody& shaped, const 
   return frame;
 }
 
-MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
-                            const LbsOptions& options, JobContext* job) {
+void forEachBodyFrame(const BodyModel& model, const SmplMotion& motion, const LbsOptions& options,
+                      const BodyFrameSink& sink, JobContext* job) {
   const std::size_t n = motion.poses.size();
   if (motion.trans.size() != n)
     throw InvalidArgument("evaluateMotion: " + std::to_string(n) + " poses but " +
                           std::to_string(motion.trans.size()) + " translations");
   const ShapedBody shaped = shapeBody(model, motion.betas);
-  MotionMeshes out;
-  out.joints.resize(n);
-  if (options.withVertices) out.vertices.resize(n);
   const std::size_t batch = static_cast<std::size_t>(std::max(1, options.batchFrames));
   std::atomic<bool> stop{false};
 
   auto work = [&](std::size_t begin, std::size_t end) {
     const Eigen::Index rows = 3 * Eigen::Index(model.vertexCount());
     std::vector<double> features, offsets;
+    VertexMatrix vertices;
     for (std::size_t b0 = begin; b0 < end && !stop.load(std::memory_order_relaxed); b0 += batch) {
       const std::size_t b1 = std::min(end, b0 + batch);
       if (options.withVertices) {
@@ -152,9 +150,8 @@ MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
       for (std::size_t f = b0; f < b1; ++f) {
         const JointTransforms t =
             poseJoints(model, shaped.joints, motion.poses[f], motion.trans[f]);
-        out.joints[f] = jointPositions(t);
-        if (options.withVertices)
-          skin(model, shaped, &offsets[(f - b0) * rows], t, out.vertices[f]);
+        if (options.withVertices) skin(model, shaped, &offsets[(f - b0) * rows], t, vertices);
+        sink(f, jointPositions(t), vertices);
       }
       if (job && job->isCancelled()) stop = true;
     }
@@ -171,7 +168,7 @@ MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
         job->reportProgress(double(std::min(n, b0 + batch)) / double(n), "skinning body");
       }
     }
-    return out;
+    return;
   }
   std::vector<std::thread> pool;
   const std::size_t per = (n + threads - 1) / threads;
@@ -182,6 +179,20 @@ MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
     job->throwIfCancelled();
     job->reportProgress(1.0, "skinning body");
   }
+}
+
+MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
+                            const LbsOptions& options, JobContext* job) {
+  MotionMeshes out;
+  out.joints.resize(motion.poses.size());
+  if (options.withVertices) out.vertices.resize(motion.poses.size());
+  forEachBodyFrame(
+      model, motion, options,
+      [&](std::size_t f, const JointMatrix& joints, const VertexMatrix& vertices) {
+        out.joints[f] = joints;
+        if (options.withVertices) out.vertices[f] = vertices;
+      },
+      job);
   return out;
 }
 

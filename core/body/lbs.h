@@ -9,6 +9,7 @@
 // is added last (the SMPL convention).
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -70,6 +71,15 @@ struct MotionMeshes {
 // progress per batch. Throws InvalidArgument if poses and trans differ in length.
 MotionMeshes evaluateMotion(const BodyModel& model, const SmplMotion& motion,
                             const LbsOptions& options = {}, JobContext* job = nullptr);
+
+// Streams the frames instead of keeping them: `sink(frame, joints, vertices)` is called once
+// per frame (from the worker threads when options.threads > 1, frames of one thread in
+// order); `vertices` is a per-thread buffer reused for the next frame, empty when
+// !withVertices. Avoids holding N meshes (1000 SMPL frames are 165 MB).
+using BodyFrameSink =
+    std::function<void(std::size_t frame, const JointMatrix& joints, const VertexMatrix& vertices)>;
+void forEachBodyFrame(const BodyModel& model, const SmplMotion& motion, const LbsOptions& options,
+                      const BodyFrameSink& sink, JobContext* job = nullptr);
 
 // Re-frames (orient, trans) under a rigid world transform T so that the new body equals
 // T applied to the old one. `restPelvis` is J_0(beta): the orientation turns about it, so

@@ -73,6 +73,24 @@ BENCHMARK(BM_Lbs1000Frames)
     ->UseRealTime()
     ->Iterations(2);
 
+// The same work streamed through one reused buffer: the compute without 165 MB of output.
+void BM_LbsStreamed1000Frames(benchmark::State& state) {
+  const SmplMotion motion = randomMotion(1000);
+  for (auto _ : state) {
+    double sum = 0;
+    forEachBodyFrame(
+        smplSized(), motion, {.threads = int(state.range(0))},
+        [&](std::size_t, const JointMatrix&, const VertexMatrix& v) { sum += v(0, 0); });
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_LbsStreamed1000Frames)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
 void BM_Joints1000Frames(benchmark::State& state) {
   const SmplMotion motion = randomMotion(1000);
   for (auto _ : state) {

@@ -156,6 +156,15 @@ TEST(Lbs, MotionBatchesAndThreadsAgreeWithSingleFrames) {
     EXPECT_EQ(jointsOnly.joints[i], f.joints);
     EXPECT_EQ(one.joints[i], f.joints);
   }
+  // Streaming gives the same frames, each exactly once.
+  std::vector<int> seen(37, 0);
+  forEachBodyFrame(m, motion, {.threads = 2, .batchFrames = 4},
+                   [&](std::size_t f, const JointMatrix& j, const VertexMatrix& v) {
+                     ++seen[f];
+                     EXPECT_EQ(j, one.joints[f]);
+                     EXPECT_LT((v - one.vertices[f]).cwiseAbs().maxCoeff(), 1e-12);
+                   });
+  EXPECT_EQ(seen, std::vector<int>(37, 1));
   CancellableJobContext job;
   job.cancel();
   EXPECT_THROW(evaluateMotion(m, motion, {.threads = 2}, &job), Cancelled);
