@@ -13,7 +13,7 @@ namespace s4d {
 namespace {
 
 constexpr char kMagic[8] = {'S', '4', 'D', 'V', 'I', 'D', 'X', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: MP4 seekTs = dts + the demuxer's pts offset
 
 struct CacheHeader {
   char magic[8];

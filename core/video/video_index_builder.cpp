@@ -24,10 +24,64 @@ struct PacketInfo {
   bool key = false, discard = false;
 };
 
-std::vector<std::int64_t> seekTimestamps(const std::vector<PacketInfo>& packets) {
+bool isMov(AVFormatContext* fmt) {
+  return std::strstr(fmt->iformat->name, "mov") != nullptr;
+}
+
+// Where av_seek_frame(BACKWARD) on `stream` lands for timestamp v: the first packet's dts.
+std::optional<std::int64_t> landingDts(AVFormatContext* fmt, int stream, std::int64_t v) {
+  if (av_seek_frame(fmt, stream, v, AVSEEK_FLAG_BACKWARD) < 0) return std::nullopt;
+  auto pkt = ff::makePacket();
+  while (av_read_frame(fmt, pkt.get()) >= 0) {
+    const bool ours = pkt->stream_index == stream;
+    const std::int64_t dts = pkt->dts;
+    av_packet_unref(pkt.get());
+    if (ours) return dts;
+  }
+  return std::nullopt;
+}
+
+// The MP4 demuxer takes a pts, subtracts a private per-stream constant (its min corrected pts
+// plus dts shift) and searches the dts timeline: a keyframe's own pts can land a GOP early.
+// The constant is measured by bisection on the real demuxer (seeks only, about 25 of them):
+// the smallest v that lands on the second keyframe is that keyframe's dts plus the constant.
+std::optional<std::int64_t> measureMovSeekOffset(AVFormatContext* fmt, int stream,
+                                                 const std::vector<PacketInfo>& packets) {
+  std::vector<std::size_t> keys;
+  for (std::size_t i = 0; i < packets.size() && keys.size() < 2; ++i)
+    if (packets[i].key && !packets[i].discard && packets[i].dts != AV_NOPTS_VALUE)
+      keys.push_back(i);
+  if (keys.size() < 2) return 0;  // one keyframe: every seek lands on it anyway
+  const std::int64_t target = packets[keys[1]].dts;
+  const AVRational tb = fmt->streams[stream]->time_base;
+  const std::int64_t margin = av_rescale(10, tb.den, tb.num);  // the constant is far below 10 s
+  std::int64_t lo = target - margin, hi = target + margin;     // lands(lo) false, lands(hi) true
+  const auto lands = [&](std::int64_t v) {
+    const auto d = landingDts(fmt, stream, v);
+    return d && *d >= target;
+  };
+  if (lands(lo) || !lands(hi)) return std::nullopt;
+  while (hi - lo > 1) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    (lands(mid) ? hi : lo) = mid;
+  }
+  return hi - target;
+}
+
+// The timestamp that makes av_seek_frame(BACKWARD) land exactly on each packet (it is used
+// for keyframes). Other demuxers seek by pts.
+std::vector<std::int64_t> seekTimestamps(AVFormatContext* fmt, int stream,
+                                         const std::vector<PacketInfo>& packets) {
   std::vector<std::int64_t> ts(packets.size());
-  for (std::size_t i = 0; i < packets.size(); ++i)
-    ts[i] = packets[i].dts != AV_NOPTS_VALUE ? packets[i].dts : packets[i].pts;
+  const std::optional<std::int64_t> movOffset =
+      isMov(fmt) ? measureMovSeekOffset(fmt, stream, packets) : std::nullopt;
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    const auto& p = packets[i];
+    if (movOffset && p.dts != AV_NOPTS_VALUE)
+      ts[i] = p.dts + *movOffset;
+    else
+      ts[i] = p.pts != AV_NOPTS_VALUE ? p.pts : p.dts;
+  }
   return ts;
 }
 
@@ -47,8 +101,8 @@ void requireIncreasing(const VideoIndex& index, const std::string& file) {
 }
 
 // Packets in decode order whose pts give the presentation order (the normal case).
-VideoIndex assembleFromPts(const std::vector<PacketInfo>& packets, AVStream* st,
-                           VideoIndexSource source, const std::string& file) {
+VideoIndex assembleFromPts(AVFormatContext* fmt, const std::vector<PacketInfo>& packets,
+                           AVStream* st, VideoIndexSource source, const std::string& file) {
   VideoIndex index = emptyIndex(st, source);
   index.frames.reserve(packets.size());
   for (std::size_t i = 0; i < packets.size(); ++i) {
@@ -63,12 +117,8 @@ VideoIndex assembleFromPts(const std::vector<PacketInfo>& packets, AVStream* st,
   std::sort(index.frames.begin(), index.frames.end(),
             [](const VideoFrameEntry& a, const VideoFrameEntry& b) { return a.pts < b.pts; });
   requireIncreasing(index, file);
-  index.finalize(seekTimestamps(packets));
+  index.finalize(seekTimestamps(fmt, static_cast<int>(st->index), packets));
   return index;
-}
-
-bool isMov(AVFormatContext* fmt) {
-  return std::strstr(fmt->iformat->name, "mov") != nullptr;
 }
 
 // Reads the first packets of `stream` for real and checks the prediction against them.
@@ -282,7 +332,7 @@ VideoIndex decodeScan(AVFormatContext* fmt, AVCodecContext* dec, int stream,
   std::sort(times.begin(), times.end());
   for (std::size_t i = 0; i < times.size(); ++i) index.frames[i].pts = times[i];
   requireIncreasing(index, file);
-  index.finalize(seekTimestamps(packets));
+  index.finalize(seekTimestamps(fmt, static_cast<int>(st->index), packets));
   return index;
 }
 
@@ -294,13 +344,13 @@ VideoIndex buildVideoIndex(AVFormatContext* fmt, AVCodecContext* dec, int stream
   std::vector<PacketInfo> packets;
   const TableResult table = packetsFromSampleTable(fmt, stream, file, packets);
   if (table == TableResult::Ok)
-    return assembleFromPts(packets, st, VideoIndexSource::SampleTable, file);
+    return assembleFromPts(fmt, packets, st, VideoIndexSource::SampleTable, file);
   if (table == TableResult::Unavailable) {
     packets = scanPackets(fmt, stream, file, job, 0.0, 1.0);
     if (packets.empty()) throw FormatError(file, "the video stream has no packets");
     limits::checkAllocation(file, packets.size(), sizeof(VideoFrameEntry), "video index");
     if (ptsCanOrderFrames(packets, st))
-      return assembleFromPts(packets, st, VideoIndexSource::PacketScan, file);
+      return assembleFromPts(fmt, packets, st, VideoIndexSource::PacketScan, file);
   }
   return decodeScan(fmt, dec, stream, file, job);
 }

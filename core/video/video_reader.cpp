@@ -34,7 +34,7 @@ struct VideoReader::Impl {
   bool needSeek = true;   // decoder state unknown (fresh, after an error or after draining)
   bool draining = false;  // the demuxer hit the end and the decoder got its flush packet
   bool checkLanding = false;
-  std::int64_t landingTs = 0;
+  std::int64_t landingPts = 0;  // pts of the keyframe packet the seek must reach
   // Decode-order ranges [from, until) whose pictures may show concealed damage: from a
   // packet that failed (or a frame flagged damaged) to the next keyframe decoded cleanly.
   struct Taint {
@@ -97,7 +97,7 @@ void VideoReader::Impl::open() {
   avcodec_parameters_to_context(dec.get(), st->codecpar);
   dec->pkt_timebase = st->time_base;
   dec->thread_count = options.decoderThreads;
-  dec->thread_type = FF_THREAD_SLICE;  // frame threads would delay every seek by N frames
+  dec->thread_type = options.frameThreading ? FF_THREAD_FRAME | FF_THREAD_SLICE : FF_THREAD_SLICE;
   ret = avcodec_open2(dec.get(), codec, nullptr);
   if (ret < 0) throw FormatError(file, "cannot open the video decoder: " + ff::errorText(ret));
   for (unsigned i = 0; i < fmt->nb_streams; ++i)
@@ -176,7 +176,7 @@ void VideoReader::Impl::seekTo(int keyFrame) {
   taints.clear();
   cleanKeys.clear();
   checkLanding = true;
-  landingTs = ts;
+  landingPts = index.frames[keyFrame].matchPts;
 }
 
 bool VideoReader::Impl::receive() {
@@ -207,8 +207,9 @@ bool VideoReader::Impl::receive() {
     }
     if (checkLanding) {
       checkLanding = false;
-      const std::int64_t got = pkt->dts != AV_NOPTS_VALUE ? pkt->dts : pkt->pts;
-      if (got != AV_NOPTS_VALUE && got > landingTs) {
+      // Packet pts are unique within the index, so a later keyframe has a larger one (the
+      // decode-scan case keeps decode times there, which also grow with decode order).
+      if (pkt->pts != AV_NOPTS_VALUE && pkt->pts > landingPts) {
         av_packet_unref(pkt.get());
         // The demuxer landed after the keyframe we need: start from the first packet.
         log::warning(file, ": seek landed after the keyframe; decoding from the start");

@@ -17,9 +17,10 @@ namespace s4d {
 struct VideoReaderOptions {
   // Index cache file; empty = no cache. Rebuilt when the video's size or mtime changed.
   std::filesystem::path indexCache;
-  // Decoder threads (0 = FFmpeg's choice). Frame threading adds latency to single seeks,
-  // so the default uses slice threads only.
+  // Decoder threads (0 = one per core). Frame threading decodes several frames at once: it
+  // speeds up the decode-forward part of a seek, at the cost of a few frames of latency.
   int decoderThreads = 2;
+  bool frameThreading = false;
   // Frames the decoder flags as damaged (corrupt data concealed, references missing) raise a
   // FormatError by default; true returns them anyway, with a logged warning.
   bool acceptDamagedFrames = false;

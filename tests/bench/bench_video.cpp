@@ -134,9 +134,16 @@ void BM_OpenWithIndexCache30Minutes(benchmark::State& state) {
 }
 BENCHMARK(BM_OpenWithIndexCache30Minutes)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// Arg: 0 = slice threads only (default options), 1 = frame threading on 2 threads.
+VideoReaderOptions threading(const benchmark::State& state) {
+  VideoReaderOptions o;
+  o.frameThreading = state.range(0) != 0;
+  return o;
+}
+
 void BM_ExactSeekRandom(benchmark::State& state) {
   log::setLevel(log::Level::Warning);
-  VideoReader reader(shortVideo());
+  VideoReader reader(shortVideo(), threading(state));
   std::mt19937 rng(1);
   std::vector<double> times;
   int wrong = 0;
@@ -150,12 +157,14 @@ void BM_ExactSeekRandom(benchmark::State& state) {
   }
   state.counters["median_ms"] = median(times);
   state.counters["wrong"] = wrong;
+  state.counters["decoded_per_request"] =
+      static_cast<double>(reader.stats().decodedFrames) / std::max<long>(1, state.iterations());
 }
-BENCHMARK(BM_ExactSeekRandom)->Unit(benchmark::kMillisecond)->Iterations(60);
+BENCHMARK(BM_ExactSeekRandom)->Unit(benchmark::kMillisecond)->Iterations(40)->Arg(0)->Arg(1);
 
 void BM_StepForward(benchmark::State& state) {
   log::setLevel(log::Level::Warning);
-  VideoReader reader(shortVideo());
+  VideoReader reader(shortVideo(), threading(state));
   reader.frame(0);
   std::vector<double> times;
   int wrong = 0;
@@ -173,7 +182,7 @@ void BM_StepForward(benchmark::State& state) {
   state.counters["median_ms"] = median(times);
   state.counters["wrong"] = wrong;
 }
-BENCHMARK(BM_StepForward)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(BM_StepForward)->Unit(benchmark::kMillisecond)->Iterations(200)->Arg(0)->Arg(1);
 
 void BM_OpenCvPosFramesSeek(benchmark::State& state) {
   cv::VideoCapture cap(shortVideo().string(), cv::CAP_FFMPEG);
@@ -197,7 +206,7 @@ void BM_OpenCvPosFramesSeek(benchmark::State& state) {
   state.counters["median_ms"] = median(times);
   state.counters["wrong_frame_rate"] = asked ? static_cast<double>(wrong) / asked : 0;
 }
-BENCHMARK(BM_OpenCvPosFramesSeek)->Unit(benchmark::kMillisecond)->Iterations(60);
+BENCHMARK(BM_OpenCvPosFramesSeek)->Unit(benchmark::kMillisecond)->Iterations(40);
 
 // The floor of an exact seek: seek to the previous keyframe and decode up to the target,
 // with libavcodec alone (no index lookups, no RGB conversion).
@@ -238,6 +247,6 @@ void BM_FloorDecodeFromKeyframe(benchmark::State& state) {
   avcodec_free_context(&dec);
   avformat_close_input(&fmt);
 }
-BENCHMARK(BM_FloorDecodeFromKeyframe)->Unit(benchmark::kMillisecond)->Iterations(60);
+BENCHMARK(BM_FloorDecodeFromKeyframe)->Unit(benchmark::kMillisecond)->Iterations(40);
 
 }  // namespace

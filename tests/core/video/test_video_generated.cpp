@@ -41,7 +41,13 @@ void expectExactRandomAccess(VideoReader& reader, int expectedFrames) {
   for (int i = 0; i < expectedFrames; ++i) order[i] = i;
   std::mt19937 rng(42);
   std::shuffle(order.begin(), order.end(), rng);
+  const auto before = reader.stats();
   for (int i : order) ASSERT_EQ(test::readPattern(reader.frame(i)), i) << "seek to frame " << i;
+  // Seeks start at the target's own keyframe (GOP 30: about 15 + reorder delay frames on
+  // average), not one GOP earlier (that costs 30 more).
+  const auto after = reader.stats();
+  const double perRequest = double(after.decodedFrames - before.decodedFrames) / order.size();
+  EXPECT_LT(perRequest, 22.0) << "frames decoded per random request";
   reader.frame(10);
   const long seeksBefore = reader.stats().seeks;
   for (int i = 11; i < std::min(expectedFrames, 70); ++i)
