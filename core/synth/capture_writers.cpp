@@ -339,6 +339,18 @@ The LiDAR clock is the one of the PCD file names and lidar_trajectory.txt.
   track_id and the truth: "performer", "passerby_K" or "false_positive".
 - scene_mesh.ply: the scene's surfaces as triangles with colours.
 - segments.txt: the performer's script: start, end (seconds since the first LiDAR frame), activity.
+
+Sensor streams outside ground_truth/ (what a user's capture would hold):
+- <seq>_labels.pkl: as the public tools write it before optimization: second_person pose and
+  mocap_trans are the IMU suit's (drifting heading and translation, noisy joints), resampled to
+  the LiDAR frames by nearest sample; point_clouds are the true performer returns; first_person
+  is the scanning person in a standing posture under the helmet; bbox / skel_2d come from the
+  simulated detector (the performer's detection of the nearest video frame, [] when missed).
+- mocap_data/<seq>_second.npz (poses (M,72), trans (M,3), betas, mocap_framerate) and
+  mocap_data/<seq>_second.bvh (SMPL skeleton, Y-up, centimetres): the IMU stream at its own rate
+  and clock, world-aligned but drifting.
+- <seq>_detections_coco.json (COCO results) and <seq>_tracks_mot.txt (MOTChallenge): detector
+  plus tracker output with noise, misses, false positives, passers-by and identity switches.
 Passers-by are drawn in the video and detected, but not in the LiDAR frames.
 )";
   writeFileAtomic(dir / "README.md", readme);

@@ -264,44 +264,52 @@ SynthSummary generateCapture(const SynthOptions& options, const fs::path& outDir
   std::vector<std::uint64_t> pointCounts(nLidar, 0);
   std::atomic<int> lidarDone{0};
   std::mutex progressMutex;
-  parallelFor(nLidar, threads, job, [&](int i) {
-    const double t = i / options.lidarRate;
-    const BodyFrame b = body.evaluate(t);
-    std::vector<Eigen::Vector3f> verts(b.vertices.rows());
-    for (Eigen::Index v = 0; v < b.vertices.rows(); ++v)
-      verts[v] = b.vertices.row(v).transpose().cast<float>();
-    std::vector<std::array<std::uint32_t, 3>> faces(model.faceCount());
-    for (int f = 0; f < model.faceCount(); ++f)
-      for (int c = 0; c < 3; ++c) faces[f][c] = static_cast<std::uint32_t>(model.faces()(f, c));
-    const TriangleBvh bvh(verts, faces);
-    const Eigen::Isometry3d pose = scanner.sensorPose(t, rec.rig);
-    Rng rng(options.seed, kRngLidar, static_cast<std::uint64_t>(i));
-    LidarFrame frame =
-        simulateLidarFrame(lidar, scene, bvh, pose, kLidarStart + t, 1.0 / options.lidarRate, rng);
-    rec.pcdStems[i] = lidarFrameStem(kLidarStart + t);
-    writePcd(framesDir / (rec.pcdStems[i] + ".pcd"), frame.cloud);
-    rec.lidarCaptureTimes[i] = t;
-    TimedPose& tp = rec.lidarTrajectory[i];
-    tp.time = kLidarStart + t;
-    tp.translation = pose.translation();
-    tp.rotation = Eigen::Quaterniond(pose.linear()).normalized();
-    tp.frameId = i;
-    rec.truth[i] = body.at(t);
-    for (int j = 0; j < 24; ++j) rec.truthJoints[i][j] = b.joints.row(j).transpose();
-    // The scanning person: standing posture under the helmet, facing where the head looks.
-    const Eigen::Isometry3d head = scanner.headPose(t);
-    const double yaw = std::atan2(head.linear()(1, 0), head.linear()(0, 0));
-    const Eigen::Vector3d root = rootAxisAngle(yaw, 0.0);
-    TrueBodyFrame& sp = rec.scanner[i];
-    for (int c = 0; c < 3; ++c) sp.pose[c] = root[c];
-    sp.trans = head.translation() - Eigen::Vector3d(0, 0, 0.72) - body.restPelvis();
-    rec.humanIndices[i] = frame.humanIndices;
-    for (const auto idx : frame.humanIndices) rec.humanPoints[i].push_back(frame.cloud.xyz[idx]);
-    pointCounts[i] = frame.cloud.size();
-    const int done = ++lidarDone;
-    std::lock_guard<std::mutex> lock(progressMutex);
-    job.reportProgress(0.02 + 0.43 * done / nLidar, "casting LiDAR frames");
-  });
+  std::vector<std::array<std::uint32_t, 3>> bodyFaces(model.faceCount());
+  for (int f = 0; f < model.faceCount(); ++f)
+    for (int c = 0; c < 3; ++c) bodyFaces[f][c] = static_cast<std::uint32_t>(model.faces()(f, c));
+  constexpr int kChunk = 32;  // frames whose meshes are skinned together
+  for (int first = 0; first < nLidar; first += kChunk) {
+    const int count = std::min(kChunk, nLidar - first);
+    std::vector<double> chunkTimes(count);
+    for (int k = 0; k < count; ++k) chunkTimes[k] = (first + k) / options.lidarRate;
+    const std::vector<VertexMatrix> chunkVerts = body.evaluateVertices(chunkTimes, threads);
+    parallelFor(count, threads, job, [&](int k) {
+      const int i = first + k;
+      const double t = chunkTimes[k];
+      const BodyFrame b = body.evaluate(t, false);
+      const VertexMatrix& bv = chunkVerts[k];
+      std::vector<Eigen::Vector3f> verts(bv.rows());
+      for (Eigen::Index v = 0; v < bv.rows(); ++v) verts[v] = bv.row(v).transpose().cast<float>();
+      const TriangleBvh bvh(verts, bodyFaces);
+      const Eigen::Isometry3d pose = scanner.sensorPose(t, rec.rig);
+      Rng rng(options.seed, kRngLidar, static_cast<std::uint64_t>(i));
+      LidarFrame frame = simulateLidarFrame(lidar, scene, bvh, pose, kLidarStart + t,
+                                            1.0 / options.lidarRate, rng);
+      rec.pcdStems[i] = lidarFrameStem(kLidarStart + t);
+      writePcd(framesDir / (rec.pcdStems[i] + ".pcd"), frame.cloud);
+      rec.lidarCaptureTimes[i] = t;
+      TimedPose& tp = rec.lidarTrajectory[i];
+      tp.time = kLidarStart + t;
+      tp.translation = pose.translation();
+      tp.rotation = Eigen::Quaterniond(pose.linear()).normalized();
+      tp.frameId = i;
+      rec.truth[i] = body.at(t);
+      for (int j = 0; j < 24; ++j) rec.truthJoints[i][j] = b.joints.row(j).transpose();
+      // The scanning person: standing posture under the helmet, facing where the head looks.
+      const Eigen::Isometry3d head = scanner.headPose(t);
+      const double yaw = std::atan2(head.linear()(1, 0), head.linear()(0, 0));
+      const Eigen::Vector3d root = rootAxisAngle(yaw, 0.0);
+      TrueBodyFrame& sp = rec.scanner[i];
+      for (int c = 0; c < 3; ++c) sp.pose[c] = root[c];
+      sp.trans = head.translation() - Eigen::Vector3d(0, 0, 0.72) - body.restPelvis();
+      rec.humanIndices[i] = frame.humanIndices;
+      for (const auto idx : frame.humanIndices) rec.humanPoints[i].push_back(frame.cloud.xyz[idx]);
+      pointCounts[i] = frame.cloud.size();
+      const int done = ++lidarDone;
+      std::lock_guard<std::mutex> lock(progressMutex);
+      job.reportProgress(0.02 + 0.43 * done / nLidar, "casting LiDAR frames");
+    });
+  }
   writeSloperTrajectory(lidarDir / "lidar_trajectory.txt", rec.lidarTrajectory);
 
   // Dense scene map: points sampled on the surfaces (hidden faces removed).
@@ -371,7 +379,7 @@ SynthSummary generateCapture(const SynthOptions& options, const fs::path& outDir
   dn.imageWidth = options.videoWidth;
   dn.imageHeight = options.videoHeight;
   DetectionSimulator detector(dn, options.seed);
-  const int batch = std::max(1, threads * 4);
+  const int batch = std::max(16, threads * 4);
   std::vector<Renderer> renderers;
   for (int t = 0; t < threads; ++t) renderers.emplace_back(map);
   rec.videoCamPose.resize(nVideo);
@@ -381,6 +389,9 @@ SynthSummary generateCapture(const SynthOptions& options, const fs::path& outDir
   std::vector<std::vector<PersonView>> views(batch);
   for (int first = 0; first < nVideo; first += batch) {
     const int count = std::min(batch, nVideo - first);
+    std::vector<double> batchTimes(count);
+    for (int k = 0; k < count; ++k) batchTimes[k] = rec.videoCaptureTime(first + k);
+    std::vector<VertexMatrix> batchVerts = body.evaluateVertices(batchTimes, threads);
     std::atomic<int> nextSlot{0};
     std::vector<std::thread> pool;
     std::exception_ptr error;
@@ -389,8 +400,9 @@ SynthSummary generateCapture(const SynthOptions& options, const fs::path& outDir
       try {
         for (int s = nextSlot++; s < count; s = nextSlot++) {
           const int j = first + s;
-          const double t = rec.videoCaptureTime(j);
-          const BodyFrame b = body.evaluate(t);
+          const double t = batchTimes[s];
+          BodyFrame b = body.evaluate(t, false);
+          b.vertices = std::move(batchVerts[s]);
           const Eigen::Isometry3d w2c = scanner.worldToCamera(t, rec.rig);
           Renderer& r = renderers[worker];
           r.begin(w2c);

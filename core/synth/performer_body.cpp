@@ -10,7 +10,7 @@ namespace s4d::synth {
 
 PerformerBody::PerformerBody(const BodyModel& model, const std::array<double, 10>& betas,
                              const PerformerScript& script, const Scene& scene, int threads)
-    : model_(model), script_(script), shaped_(shapeBody(model, betas)) {
+    : model_(model), script_(script), betas_(betas), shaped_(shapeBody(model, betas)) {
   restPelvis_ = shaped_.joints.row(0).transpose();
   // Foot vertices: those skinned mostly to the ankles and feet (SMPL joints 7, 8, 10, 11).
   const auto& offsets = model.skinOffsets();
@@ -32,10 +32,19 @@ PerformerBody::PerformerBody(const BodyModel& model, const std::array<double, 10
     for (std::size_t k = next++; k < n; k = next++) {
       const double t = k / kGridRate;
       const TrueBodyFrame f = unsolved(t);
-      const BodyFrame b = evaluateFrame(model_, shaped_, f.pose, f.trans, true);
+      // Only the foot vertices are skinned here (the full mesh is not needed for contact).
+      const JointTransforms tr = poseJoints(model_, shaped_.joints, f.pose, f.trans);
+      const Eigen::Matrix<double, 207, 1> feat = poseFeatures(f.pose);
       double gap = std::numeric_limits<double>::infinity();
       for (const int v : footVertices_) {
-        const Eigen::Vector3d p = b.vertices.row(v).transpose();
+        Eigen::Vector3d rest = shaped_.vertices.row(v).transpose();
+        for (int c = 0; c < 3; ++c) rest[c] += model_.posedirs().row(3 * v + c).dot(feat);
+        Eigen::Vector3d p = Eigen::Vector3d::Zero();
+        for (int e = model_.skinOffsets()[v]; e < model_.skinOffsets()[v + 1]; ++e) {
+          const auto& w = model_.skinEntries()[e];
+          p += w.weight *
+               (tr.rotation[w.index] * (rest - tr.restJoint[w.index]) + tr.position[w.index]);
+        }
         gap = std::min(gap, p.z() - scene.heightAt(p.x(), p.y(), p.z() + 0.5));
       }
       if (!std::isfinite(gap)) gap = 0;
@@ -66,6 +75,21 @@ TrueBodyFrame PerformerBody::at(double t) const {
   const double w = x - i;
   f.trans.z() = zGrid_[i] * (1 - w) + zGrid_[i + 1] * w;
   return f;
+}
+
+std::vector<VertexMatrix> PerformerBody::evaluateVertices(const std::vector<double>& times,
+                                                          int threads) const {
+  SmplMotion motion;
+  motion.betas = betas_;
+  for (const double t : times) {
+    const TrueBodyFrame f = at(t);
+    motion.poses.push_back(f.pose);
+    motion.trans.push_back(f.trans);
+  }
+  LbsOptions o;
+  o.threads = std::max(1, threads);
+  o.batchFrames = 16;
+  return evaluateMotion(model_, motion, o).vertices;
 }
 
 BodyFrame PerformerBody::evaluate(double t, bool withVertices) const {

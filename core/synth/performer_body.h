@@ -28,6 +28,8 @@ class PerformerBody {
   TrueBodyFrame at(double t) const;
   // Posed joints and vertices (world) at a capture time.
   BodyFrame evaluate(double t, bool withVertices = true) const;
+  // Vertices at many times at once (pose blend shapes batched: much faster per frame).
+  std::vector<VertexMatrix> evaluateVertices(const std::vector<double>& times, int threads) const;
   const Eigen::Vector3d& restPelvis() const { return restPelvis_; }
   const BodyModel& model() const { return model_; }
   const ShapedBody& shaped() const { return shaped_; }
@@ -37,6 +39,7 @@ class PerformerBody {
   TrueBodyFrame unsolved(double t) const;  // trans z = -J0.z (pelvis at z = 0)
   const BodyModel& model_;
   const PerformerScript& script_;
+  std::array<double, 10> betas_;
   ShapedBody shaped_;
   Eigen::Vector3d restPelvis_;
   std::vector<int> footVertices_;
