@@ -17,10 +17,11 @@ namespace s4d {
 struct VideoReaderOptions {
   // Index cache file; empty = no cache. Rebuilt when the video's size or mtime changed.
   std::filesystem::path indexCache;
-  // Decoder threads (0 = one per core). Frame threading decodes several frames at once: it
-  // speeds up the decode-forward part of a seek, at the cost of a few frames of latency.
+  // Decoder threads (0 = one per core). Frame threading decodes several frames at once: on
+  // 1080p GOP-30 H.264 it cut the median random seek from 55 to 37 ms, and single steps
+  // went from 4.4 to 5.7 ms (bench_video).
   int decoderThreads = 2;
-  bool frameThreading = false;
+  bool frameThreading = true;
   // Frames the decoder flags as damaged (corrupt data concealed, references missing) raise a
   // FormatError by default; true returns them anyway, with a logged warning.
   bool acceptDamagedFrames = false;

@@ -134,7 +134,7 @@ void BM_OpenWithIndexCache30Minutes(benchmark::State& state) {
 }
 BENCHMARK(BM_OpenWithIndexCache30Minutes)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// Arg: 0 = slice threads only (default options), 1 = frame threading on 2 threads.
+// Arg: 0 = slice threads only, 1 = frame threading on 2 threads (the default).
 VideoReaderOptions threading(const benchmark::State& state) {
   VideoReaderOptions o;
   o.frameThreading = state.range(0) != 0;
