@@ -31,5 +31,5 @@ function(s4d_gtest name)
   add_executable(test_${name} ${_src})
   target_link_libraries(test_${name} PRIVATE ${ARG_DEPENDS} s4d_testsupport GTest::gtest GTest::gmock GTest::gtest_main)
   gtest_discover_tests(test_${name} DISCOVERY_MODE PRE_TEST
-                       PROPERTIES LABELS "core;${name}" TIMEOUT 300)
+                       PROPERTIES LABELS "core\\;${name}" TIMEOUT 300)
 endfunction()

@@ -1,1 +1,1 @@
-# filled in by the foundation work
+# Plugins: the interface and example plugins are not written yet (see the packaging and plugins issue).

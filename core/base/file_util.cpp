@@ -13,6 +13,8 @@ namespace s4d {
 namespace fs = std::filesystem;
 
 std::vector<std::uint8_t> readFileBytes(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw FormatError(path.string(), "is a directory, not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   const auto size = static_cast<std::size_t>(in.tellg());

@@ -1,1 +1,20 @@
-# filled in by the foundation work
+# Qt Test suites for the widgets. Offscreen ones run under QT_QPA_PLATFORM=offscreen with no
+# display (the 3D view must show its placeholder there); GL ones run under xvfb-run on xcb.
+function(s4d_qtest name)
+  cmake_parse_arguments(ARG "GL" "" "ENV" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE s4d_app s4d_testsupport Qt6::Test)
+  if(ARG_GL)
+    add_test(NAME ${name} COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;${ARG_ENV}" LABELS "gui;gl" TIMEOUT 300)
+  else()
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen ${ARG_ENV} $<TARGET_FILE:${name}>)
+    set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300)
+  endif()
+endfunction()
+
+s4d_qtest(test_playback_timeline)
+s4d_qtest(test_viewport_gl GL)
+add_test(NAME test_viewport_gl_dpr2 COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewport_gl>)
+set_tests_properties(test_viewport_gl_dpr2 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=2" LABELS "gui;gl" TIMEOUT 300)

@@ -39,7 +39,7 @@ class PointCloudLayer {
  private:
   void recolour();
 
-  vtkRenderer* renderer_;
+  vtkSmartPointer<vtkRenderer> renderer_;  // held: the layer may outlive the viewport widget
   QString name_;
   vtkSmartPointer<vtkPolyData> data_;
   vtkSmartPointer<vtkPolyDataMapper> mapper_;

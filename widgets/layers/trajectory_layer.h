@@ -27,7 +27,7 @@ class TrajectoryLayer {
   std::size_t size() const { return positions_.size(); }
 
  private:
-  vtkRenderer* renderer_;
+  vtkSmartPointer<vtkRenderer> renderer_;  // held: the layer may outlive the viewport widget
   std::vector<Eigen::Vector3d> positions_;
   vtkSmartPointer<vtkPolyData> line_;
   vtkSmartPointer<vtkPolyDataMapper> lineMapper_;

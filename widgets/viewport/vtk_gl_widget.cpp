@@ -67,8 +67,12 @@ VtkGlWidget::VtkGlWidget(QWidget* parent)
 }
 
 VtkGlWidget::~VtkGlWidget() {
+  // The context outlives this part of the object (QOpenGLWidget's destructor deletes it):
+  // clean up now and stop listening, or its aboutToBeDestroyed would reach freed members.
+  if (QOpenGLContext* ctx = context()) disconnect(ctx, nullptr, this, nullptr);
   makeCurrent();
   cleanupContext();
+  doneCurrent();
   interactor_->SetRenderWindow(nullptr);
 }
 

@@ -71,3 +71,8 @@ TEST(Log, WritesToFileAndSink) {
   EXPECT_EQ(seen, "value 42");
   EXPECT_NE(readFileText(file).find("[warning] value 42"), std::string::npos);
 }
+
+TEST(FileUtil, DirectoryIsRefusedByName) {
+  test::TempDir dir;
+  EXPECT_THROW(readFileBytes(dir.path()), FormatError);
+}

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# End-to-end checks of the headless mode with no display: help, version, usage errors and
+# their exit codes, synth + info on a light generated sequence.
+set -u
+BIN="$1"; TMP="$2"
+rm -rf "$TMP"; mkdir -p "$TMP"
+pass=0; fail=0
+check() {  # check NAME EXPECTED_RC COMMAND...
+  local name="$1" want="$2"; shift 2
+  "$@" >"$TMP/out.txt" 2>"$TMP/err.txt"; local rc=$?
+  if [ "$rc" -eq "$want" ]; then pass=$((pass+1)); else
+    fail=$((fail+1)); echo "FAIL $name: exit $rc, expected $want"; cat "$TMP/err.txt"; fi
+}
+expect_text() {  # expect_text NAME FILE PATTERN
+  if grep -q -- "$3" "$2"; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL $1: '$3' not in $2"; cat "$2"; fi
+}
+[ -z "${DISPLAY:-}" ] || { echo "DISPLAY must be unset"; exit 1; }
+
+check version 0 "$BIN" --version;               expect_text version "$TMP/out.txt" "sloper4d-studio 0\."
+check help 0 "$BIN" --headless help;            expect_text help "$TMP/out.txt" "synth"
+expect_text help-info "$TMP/out.txt" "info"
+check help-cmd 0 "$BIN" --headless help info;   expect_text help-cmd "$TMP/out.txt" "info SEQ"
+check no-command 2 "$BIN" --headless
+check unknown-command 2 "$BIN" --headless frobnicate; expect_text unknown "$TMP/err.txt" "unknown command"
+check unknown-option 2 "$BIN" --headless info /tmp --bogus; expect_text bad-option "$TMP/err.txt" "unknown option --bogus"
+check missing-arg 2 "$BIN" --headless info
+check bad-input 3 "$BIN" --headless info "$TMP/does-not-exist"; expect_text bad-input "$TMP/err.txt" "does-not-exist"
+check bad-level 2 "$BIN" --headless --log-level loud help
+
+check synth 0 "$BIN" --headless synth --out "$TMP/seq" --seconds 5 --lidar-beams 16 --lidar-columns 128 --video 160x90 --json
+check info 0 "$BIN" --headless info "$TMP/seq" --json
+/usr/bin/python3 - "$TMP/out.txt" <<'PY' && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL info-json"; cat "$TMP/out.txt"; }
+import json, sys
+d = json.load(open(sys.argv[1]))
+s = d["streams"]
+assert s["lidar"]["present"] and s["lidar"]["count"] == 100, s["lidar"]
+assert abs(s["lidar"]["rate"] - 20.0) < 0.01, s["lidar"]["rate"]
+assert s["trajectory"]["count"] == 100
+for k in ("video", "labels", "scene_map", "mocap_bvh", "dataset_params"):
+    assert s[k]["present"], k
+assert s["lidar"]["problems"] == [] and s["trajectory"]["problems"] == []
+PY
+check info-text 0 "$BIN" --headless info "$TMP/seq"; expect_text info-text "$TMP/out.txt" "lidar: 100 items"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

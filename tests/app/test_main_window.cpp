@@ -1,0 +1,134 @@
+// The studio's main window, offscreen with no display: open a generated sequence, step the
+// timeline, check that the LiDAR layer, the video pane and the inspector follow the
+// playhead, open the shortcut sheet, refuse a conflicting shortcut, fail clearly on a bad
+// folder, close.
+#include <QAction>
+#include <QApplication>
+#include <QDockWidget>
+#include <QLabel>
+#include <QMessageBox>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "app/jobs/job_runner.h"
+#include "app/window/action_registry.h"
+#include "app/window/main_window.h"
+#include "app/window/sequence_view_controller.h"
+#include "core/sequence/sequence.h"
+#include "core/synth/generator.h"
+#include "core/synth/synth_options.h"
+#include "core/video/video_reader.h"
+#include "test_support.h"
+#include "widgets/layers/point_cloud_layer.h"
+#include "widgets/panels/inspector_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+#include "widgets/video/video_pane.h"
+#include "widgets/viewport/viewport_widget.h"
+
+using namespace s4d;
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<test::TempDir> dir_;
+  QString seq_;
+
+ private slots:
+  void initTestCase() {
+    dir_ = std::make_unique<test::TempDir>("mainwindow");
+    synth::SynthOptions o = synth::lightSynthOptions(5.0);
+    o.lidarBeams = 16;
+    o.lidarColumns = 128;
+    o.videoWidth = 160;
+    o.videoHeight = 90;
+    NullJobContext job;
+    const auto summary = synth::generateCapture(o, dir_->path() / "seq", job);
+    seq_ = QString::fromStdString(summary.sequenceDir.string());
+    QVERIFY(summary.lidarFrames > 50);
+  }
+
+  void opensSequenceAndFollowsThePlayhead() {
+    app::MainWindow w;
+    w.show();
+    QCOMPARE(w.viewport()->backend(), ui::ViewportWidget::Backend::Placeholder);
+    QVERIFY(w.findChild<QLabel*>("viewportPlaceholder"));
+    for (const char* dock : {"videoDock", "timelineDock", "inspectorDock", "logDock"})
+      QVERIFY2(w.findChild<QDockWidget*>(dock), dock);
+
+    QSignalSpy opened(&w, &app::MainWindow::sequenceOpened);
+    w.openSequence(seq_);
+    QVERIFY(opened.wait(60000));
+    const Sequence* seq = w.sequenceView()->sequence();
+    QVERIFY(seq);
+    QCOMPARE(w.playback()->frameCount(), static_cast<int>(seq->lidarFrameCount()));
+    QVERIFY(w.timeline()->lanes().size() >= 2);  // LiDAR and video
+    QCOMPARE(w.timeline()->lanes()[0].instants.size(), seq->lidarFrameCount());
+
+    // Frame 0 arrives in the 3D layer and the video pane.
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 0, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(w.videoPane()->frameIndex(), 0, 10000);
+
+    // Step with the keyboard actions: F forward, Shift+F ten forward, D back.
+    w.actions()->action("play.next")->trigger();
+    w.actions()->action("play.next10")->trigger();
+    w.actions()->action("play.prev")->trigger();
+    QCOMPARE(w.playback()->currentFrame(), 10);
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 10, 10000);
+    QCOMPARE(w.sequenceView()->lidarLayer()->pointCount(), seq->lidarFrame(10)->size());
+    const int wantVideo = w.sequenceView()->videoFrameForTime(seq->lidarTimes()[10]);
+    QVERIFY(wantVideo > 0);
+    QCOMPARE(w.sequenceView()->videoFrameForCurrentTime(), wantVideo);
+    QTRY_COMPARE_WITH_TIMEOUT(w.videoPane()->frameIndex(), wantVideo, 10000);
+    // The pane shows exactly that frame of the file.
+    VideoReader reader(seq->layout().video);
+    const ImageRgb8 truth = reader.frame(wantVideo);
+    const QImage shown = w.videoPane()->image();
+    QCOMPARE(shown.width(), truth.width);
+    QCOMPARE(shown.height(), truth.height);
+    const QColor c = shown.pixelColor(truth.width / 2, truth.height / 2);
+    const std::uint8_t* p = truth.row(truth.height / 2) + 3 * (truth.width / 2);
+    QCOMPARE(c.red(), int(p[0]));
+    QCOMPARE(c.green(), int(p[1]));
+    QCOMPARE(c.blue(), int(p[2]));
+    QCOMPARE(w.inspector()->value("Frame", "LiDAR frame"),
+             QString("10 / %1").arg(seq->lidarFrameCount()));
+
+    // Scrubbing on the timeline moves every pane.
+    const double t = seq->lidarTimes()[40];
+    emit w.timeline()->scrubbed(t + 0.001);
+    QCOMPARE(w.playback()->currentFrame(), 40);
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 40, 10000);
+    QCOMPARE(w.timeline()->playheadTime(), t);
+    w.actions()->action("play.end")->trigger();
+    QCOMPARE(w.playback()->currentFrame(), w.playback()->frameCount() - 1);
+    w.close();
+  }
+
+  void shortcutConflictsAreRefused() {
+    app::MainWindow w;
+    const QString problem = w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_D));
+    QVERIFY(problem.contains("Previous frame"));
+    QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_F));
+    QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_N)).isEmpty());
+    QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_N));
+    QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_F)).isEmpty());
+    w.actions()->action("help.shortcuts")->trigger();
+    QTRY_VERIFY(w.findChild<QDialog*>("shortcutsDialog"));
+  }
+
+  void badFolderGivesAClearError() {
+    app::MainWindow w;
+    w.show();
+    QSignalSpy failed(&w, &app::MainWindow::sequenceFailed);
+    w.openSequence(QString::fromStdString((dir_->path() / "missing").string()));
+    QVERIFY(failed.wait(10000));
+    QVERIFY(failed.at(0).at(0).toString().contains("missing"));
+    auto* box = w.findChild<QMessageBox*>("errorBox");
+    QVERIFY(box);
+    QVERIFY(box->text().contains("not a directory"));
+    QVERIFY(!w.sequenceView()->sequence());
+  }
+};
+
+QTEST_MAIN(MainWindowTest)
+#include "test_main_window.moc"

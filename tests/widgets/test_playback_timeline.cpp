@@ -1,0 +1,133 @@
+// Playback controller and timeline widget, offscreen.
+#include <QSignalSpy>
+#include <QTest>
+
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+
+using s4d::ui::PlaybackController;
+using s4d::ui::TimelineWidget;
+
+class PlaybackTimelineTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void stepsAndClamps() {
+    PlaybackController pb;
+    std::vector<double> t;
+    for (int i = 0; i < 100; ++i) t.push_back(100.0 + i * 0.05);
+    pb.setFrameTimes(t);
+    QCOMPARE(pb.currentFrame(), 0);
+    pb.step(1);
+    QCOMPARE(pb.currentFrame(), 1);
+    pb.step(10);
+    QCOMPARE(pb.currentFrame(), 11);
+    pb.step(-100);
+    QCOMPARE(pb.currentFrame(), 0);
+    pb.goToEnd();
+    QCOMPARE(pb.currentFrame(), 99);
+    pb.step(5);
+    QCOMPARE(pb.currentFrame(), 99);
+  }
+
+  void seeksToNearestFrame() {
+    PlaybackController pb;
+    pb.setFrameTimes({0.0, 0.05, 0.10, 0.15});
+    pb.seekTime(0.074);
+    QCOMPARE(pb.currentFrame(), 1);
+    pb.seekTime(0.076);
+    QCOMPARE(pb.currentFrame(), 2);
+    pb.seekTime(-3);
+    QCOMPARE(pb.currentFrame(), 0);
+    pb.seekTime(99);
+    QCOMPARE(pb.currentFrame(), 3);
+  }
+
+  void emitsOnlyOnChange() {
+    PlaybackController pb;
+    pb.setFrameTimes({0.0, 0.05, 0.10});
+    QSignalSpy spy(&pb, &PlaybackController::currentFrameChanged);
+    pb.setCurrentFrame(0);
+    QCOMPARE(spy.count(), 0);
+    pb.setCurrentFrame(2);
+    QCOMPARE(spy.count(), 1);
+    QCOMPARE(spy.at(0).at(0).toInt(), 2);
+    QCOMPARE(spy.at(0).at(1).toDouble(), 0.10);
+  }
+
+  void speedIsClamped() {
+    PlaybackController pb;
+    pb.setSpeed(10);
+    QCOMPARE(pb.speed(), 4.0);
+    pb.setSpeed(0.01);
+    QCOMPARE(pb.speed(), 0.25);
+  }
+
+  void playsInRealTimeAndStopsAtTheEnd() {
+    PlaybackController pb;
+    std::vector<double> t;
+    for (int i = 0; i < 11; ++i) t.push_back(i * 0.02);  // 0.2 s at 50 Hz
+    pb.setFrameTimes(t);
+    pb.setSpeed(2.0);  // 0.1 s of wall time
+    QSignalSpy playing(&pb, &PlaybackController::playingChanged);
+    pb.play();
+    QVERIFY(pb.isPlaying());
+    QTRY_VERIFY_WITH_TIMEOUT(!pb.isPlaying(), 3000);
+    QCOMPARE(pb.currentFrame(), 10);
+    QCOMPARE(playing.count(), 2);
+  }
+
+  void loopsOverARange() {
+    PlaybackController pb;
+    std::vector<double> t;
+    for (int i = 0; i < 50; ++i) t.push_back(i * 0.01);
+    pb.setFrameTimes(t);
+    pb.setLoopRange(10, 20);
+    pb.setCurrentFrame(10);
+    pb.setSpeed(4.0);
+    int maxSeen = 0, wraps = 0, last = 10;
+    connect(&pb, &PlaybackController::currentFrameChanged, this, [&](int f, double) {
+      maxSeen = std::max(maxSeen, f);
+      if (f < last) ++wraps;
+      last = f;
+    });
+    pb.play();
+    QTRY_VERIFY_WITH_TIMEOUT(wraps >= 2, 3000);
+    pb.pause();
+    QVERIFY(maxSeen <= 20);
+  }
+
+  void timelineMapsTimeAndScrubs() {
+    TimelineWidget tl;
+    tl.resize(896, 120);  // 800 px of lanes after the 96 px labels
+    tl.setLanes({{"LiDAR", Qt::blue, {0.0, 1.0, 2.0}, {}}});
+    tl.setExtent(0.0, 8.0);
+    QCOMPARE(tl.xAtTime(0.0), 96.0);
+    QCOMPARE(tl.xAtTime(8.0), 896.0);
+    QCOMPARE(tl.timeAtX(496.0), 4.0);
+    QSignalSpy spy(&tl, &TimelineWidget::scrubbed);
+    tl.show();
+    QTest::mouseClick(&tl, Qt::LeftButton, {}, QPoint(196, 30));
+    QCOMPARE(spy.count(), 1);
+    QCOMPARE(spy.at(0).at(0).toDouble(), 1.0);
+  }
+
+  void timelineZoomsAroundAnchorAndClamps() {
+    TimelineWidget tl;
+    tl.resize(896, 120);
+    tl.setExtent(0.0, 10.0);
+    tl.zoomBy(0.5, 5.0);
+    QCOMPARE(tl.visibleBegin(), 2.5);
+    QCOMPARE(tl.visibleEnd(), 7.5);
+    tl.panBy(100.0);
+    QCOMPARE(tl.visibleEnd(), 10.0);
+    QCOMPARE(tl.visibleBegin(), 5.0);
+    tl.zoomBy(100.0, 5.0);
+    QCOMPARE(tl.visibleBegin(), 0.0);
+    QCOMPARE(tl.visibleEnd(), 10.0);
+    tl.setPlayheadTime(1.0);
+    QCOMPARE(tl.playheadTime(), 1.0);
+  }
+};
+
+QTEST_MAIN(PlaybackTimelineTest)
+#include "test_playback_timeline.moc"
