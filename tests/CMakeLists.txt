@@ -14,7 +14,7 @@ target_compile_definitions(s4d_testsupport PUBLIC
 
 # One test executable per core module: tests/core/<module>/*.cpp.
 foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body project sequence
-                    points synth commands)
+                    points synth sync calib track eval commands)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
 
