@@ -17,6 +17,10 @@ foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body p
                     points synth sync calib track eval commands)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
+# Sync accuracy tests run on generated captures.
+if(TARGET test_sync)
+  target_link_libraries(test_sync PRIVATE s4d_synth)
+endif()
 
 if(S4D_BUILD_GUI)
   add_subdirectory(widgets)
