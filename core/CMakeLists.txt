@@ -21,7 +21,7 @@ s4d_core_module(sync DEPENDS s4d_model s4d_body s4d_labels s4d_formats nlohmann_
 s4d_core_module(calib DEPENDS s4d_model s4d_points opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                 opencv_videoio nlohmann_json::nlohmann_json)  # intrinsics, PnP, ground plane, R_WI
 s4d_core_module(track DEPENDS s4d_model s4d_formats)          # 2D tracker, track edits
-s4d_core_module(eval DEPENDS s4d_model s4d_body s4d_formats s4d_pickle)  # MPJPE, APE/RPE, MOT metrics
+s4d_core_module(eval DEPENDS s4d_model s4d_body s4d_formats s4d_pickle s4d_track)  # MPJPE, APE/RPE, MOT metrics
 s4d_core_module(commands DEPENDS s4d_sequence s4d_synth s4d_project s4d_sync s4d_calib s4d_track s4d_eval)  # headless commands (no Qt)
 
 add_library(sloper4d_core INTERFACE)
