@@ -17,6 +17,8 @@ foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body p
                     points synth sync calib track eval commands)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
+# Tests that use the synthetic generator as their oracle.
+target_link_libraries(test_sequence PRIVATE s4d_synth)
 # Sync accuracy tests run on generated captures.
 if(TARGET test_sync)
   target_link_libraries(test_sync PRIVATE s4d_synth)

@@ -1,8 +1,6 @@
 #include "core/sequence/sequence.h"
 
 #include <algorithm>
-#include <cmath>
-#include <numeric>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,27 +8,11 @@
 #include "core/base/error.h"
 #include "core/base/log.h"
 #include "core/formats/trajectory_io.h"
-#include "core/pointcloud/pcd.h"
+#include "core/pointcloud/lidar_frame_folder.h"
+#include "core/sequence/stream_summaries.h"
 
 namespace s4d {
 namespace fs = std::filesystem;
-namespace {
-
-double rateOf(const std::vector<double>& times) {
-  if (times.size() < 2) return 0;
-  const double span = times.back() - times.front();
-  return span > 0 ? (times.size() - 1) / span : 0;
-}
-
-StreamSummary fileSummary(const char* name, const fs::path& path) {
-  StreamSummary s;
-  s.name = name;
-  s.present = !path.empty();
-  s.path = path.string();
-  return s;
-}
-
-}  // namespace
 
 std::shared_ptr<Sequence> Sequence::open(const fs::path& root, const SequenceOpenOptions& options,
                                          JobContext* job) {
@@ -40,63 +22,53 @@ std::shared_ptr<Sequence> Sequence::open(const fs::path& root, const SequenceOpe
   seq->options_ = options;
   seq->layout_ = discoverSequence(root);
   j.reportProgress(0.05, "listing LiDAR frames");
-  seq->scanLidar(j);
-  j.reportProgress(0.6, "reading trajectory");
+  seq->scanLidar();
+  j.throwIfCancelled();
+  j.reportProgress(0.3, "reading trajectory");
   seq->readTrajectory();
-  seq->summarizeOthers();
+  if (options.summarizeStreams) {
+    SubJobContext sub(j, 0.4, 1.0);
+    seq->summarizeOthers(sub);
+  }
   j.reportProgress(1.0, "opened");
   log::info("opened sequence ", seq->layout_.root.string(), ": ", seq->lidarTimes_.size(), " LiDAR frames");
   return seq;
 }
 
-void Sequence::scanLidar(JobContext& job) {
-  StreamSummary s = fileSummary("lidar", layout_.lidarFramesDir);
+void Sequence::scanLidar() {
+  StreamSummary s = summarizePresence("lidar", layout_.lidarFramesDir);
   if (s.present) {
-    std::vector<std::pair<double, fs::path>> frames;
-    std::size_t unnamed = 0;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(layout_.lidarFramesDir, ec)) {
-      if (e.path().extension() != ".pcd") continue;
-      double t;
-      if (parseFrameTimestamp(e.path().stem().string(), t)) frames.emplace_back(t, e.path());
-      else ++unnamed;
-      if (frames.size() % 4096 == 0) job.throwIfCancelled();
+    try {
+      LidarFrameFolderOptions o;
+      o.cacheBytes = options_.frameCacheBytes;
+      lidar_ = std::make_shared<LidarFrameFolder>(layout_.lidarFramesDir, o);
+      for (const auto& e : lidar_->entries()) lidarTimes_.push_back(e.time);
+      if (!lidar_->skippedNames().empty())
+        s.problems.push_back(std::to_string(lidar_->skippedNames().size()) +
+                             " PCD files without a timestamp name were skipped (e.g. " +
+                             lidar_->skippedNames().front() + ")");
+      if (lidarTimes_.empty()) s.problems.push_back("the folder holds no PCD frames");
+      for (std::size_t i = 1; i < lidarTimes_.size(); ++i)
+        if (lidarTimes_[i] == lidarTimes_[i - 1]) {
+          s.problems.push_back("duplicate frame time " + std::to_string(lidarTimes_[i]));
+          break;
+        }
+      setTimes(s, lidarTimes_);
+    } catch (const Error& e) {
+      s.problems.push_back(e.what());
     }
-    std::sort(frames.begin(), frames.end());
-    for (auto& [t, p] : frames) {
-      lidarTimes_.push_back(t);
-      lidarFiles_.push_back(std::move(p));
-    }
-    if (unnamed) s.problems.push_back(std::to_string(unnamed) + " PCD files without a timestamp name were skipped");
-    if (lidarTimes_.empty()) s.problems.push_back("the folder holds no PCD frames");
-    for (std::size_t i = 1; i < lidarTimes_.size(); ++i)
-      if (lidarTimes_[i] == lidarTimes_[i - 1]) {
-        s.problems.push_back("duplicate frame time " + std::to_string(lidarTimes_[i]));
-        break;
-      }
-    s.count = lidarTimes_.size();
-    if (!lidarTimes_.empty()) {
-      s.begin = lidarTimes_.front();
-      s.end = lidarTimes_.back();
-    }
-    s.rate = rateOf(lidarTimes_);
   }
   summaries_.push_back(std::move(s));
 }
 
 void Sequence::readTrajectory() {
-  StreamSummary s = fileSummary("trajectory", layout_.lidarTrajectory);
+  StreamSummary s = summarizePresence("trajectory", layout_.lidarTrajectory);
   if (s.present) {
     try {
       trajectory_ = readSloperTrajectory(layout_.lidarTrajectory);
-      s.count = trajectory_.size();
-      if (!trajectory_.empty()) {
-        s.begin = trajectory_.front().time;
-        s.end = trajectory_.back().time;
-        std::vector<double> t;
-        for (const auto& p : trajectory_) t.push_back(p.time);
-        s.rate = rateOf(t);
-      }
+      std::vector<double> t;
+      for (const auto& p : trajectory_) t.push_back(p.time);
+      setTimes(s, t);
       if (!lidarTimes_.empty() && trajectory_.size() != lidarTimes_.size())
         s.problems.push_back("trajectory has " + std::to_string(trajectory_.size()) + " poses for " +
                              std::to_string(lidarTimes_.size()) + " LiDAR frames");
@@ -107,39 +79,32 @@ void Sequence::readTrajectory() {
   summaries_.push_back(std::move(s));
 }
 
-void Sequence::summarizeOthers() {
-  summaries_.push_back(fileSummary("scene_map", layout_.sceneMap));
-  summaries_.push_back(fileSummary("video", layout_.video));
-  summaries_.push_back(fileSummary("mocap_bvh", layout_.mocapBvh));
-  summaries_.push_back(fileSummary("imu_npz", layout_.imuNpz));
-  summaries_.push_back(fileSummary("labels", layout_.labels));
-  summaries_.push_back(fileSummary("labels_mask", layout_.labelsMask));
-  summaries_.push_back(fileSummary("dataset_params", layout_.datasetParams));
-  summaries_.push_back(fileSummary("detections_coco", layout_.detectionsCoco));
-  summaries_.push_back(fileSummary("detections_mot", layout_.detectionsMot));
+void Sequence::summarizeOthers(JobContext& job) {
+  const std::pair<const char*, fs::path> files[] = {
+      {"scene_map", layout_.sceneMap},       {"video", layout_.video},
+      {"mocap_bvh", layout_.mocapBvh},       {"imu_npz", layout_.imuNpz},
+      {"labels", layout_.labels},            {"labels_mask", layout_.labelsMask},
+      {"dataset_params", layout_.datasetParams}, {"detections_coco", layout_.detectionsCoco},
+      {"detections_mot", layout_.detectionsMot}};
+  int done = 0;
+  for (const auto& [name, path] : files) {
+    job.throwIfCancelled();
+    job.reportProgress(done++ / 9.0, std::string("reading ") + name);
+    summaries_.push_back(summarizeStream(name, path));
+  }
 }
 
 std::shared_ptr<const PointCloud> Sequence::lidarFrame(std::size_t index) const {
-  if (index >= lidarFiles_.size())
+  if (!lidar_ || index >= lidar_->size())
     throw InvalidArgument("LiDAR frame " + std::to_string(index) + " out of range (" +
-                          std::to_string(lidarFiles_.size()) + " frames)");
-  {
-    std::lock_guard lock(cacheMutex_);
-    for (auto it = cache_.begin(); it != cache_.end(); ++it)
-      if (it->first == index) {
-        cache_.splice(cache_.begin(), cache_, it);
-        return it->second;
-      }
-  }
-  auto cloud = std::make_shared<const PointCloud>(readPcd(lidarFiles_[index]).cloud);
-  std::lock_guard lock(cacheMutex_);
-  cache_.emplace_front(index, cloud);
-  cacheBytes_ += cloud->memoryBytes();
-  while (cacheBytes_ > options_.frameCacheBytes && cache_.size() > 1) {
-    cacheBytes_ -= cache_.back().second->memoryBytes();
-    cache_.pop_back();
-  }
-  return cloud;
+                          std::to_string(lidarFrameCount()) + " frames)");
+  return lidar_->frame(index);
+}
+
+const fs::path& Sequence::lidarFramePath(std::size_t index) const {
+  if (!lidar_ || index >= lidar_->size())
+    throw InvalidArgument("LiDAR frame " + std::to_string(index) + " out of range");
+  return lidar_->entry(index).path;
 }
 
 std::string Sequence::summaryJson() const {

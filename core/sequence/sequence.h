@@ -4,9 +4,7 @@
 // files only; frames are loaded on demand. Thread-safe for concurrent frame loads.
 
 #include <filesystem>
-#include <list>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -20,7 +18,12 @@ namespace s4d {
 
 struct SequenceOpenOptions {
   std::size_t frameCacheBytes = 512ull << 20;  // decoded LiDAR frames kept in memory
+  // Read the small per-stream files (labels, BVH, detections, video index) to report counts
+  // and problems. The GUI and `info` do; a caller that only wants frames can skip it.
+  bool summarizeStreams = true;
 };
+
+class LidarFrameFolder;
 
 class Sequence {
  public:
@@ -36,7 +39,7 @@ class Sequence {
   // LiDAR frames ordered by the time in their names (the master clock).
   std::size_t lidarFrameCount() const { return lidarTimes_.size(); }
   const std::vector<double>& lidarTimes() const { return lidarTimes_; }
-  const std::filesystem::path& lidarFramePath(std::size_t index) const { return lidarFiles_.at(index); }
+  const std::filesystem::path& lidarFramePath(std::size_t index) const;
   // Loads (or returns the cached) frame; throws FormatError for a bad file.
   std::shared_ptr<const PointCloud> lidarFrame(std::size_t index) const;
 
@@ -50,21 +53,16 @@ class Sequence {
 
  private:
   Sequence() = default;
-  void scanLidar(JobContext& job);
+  void scanLidar();
   void readTrajectory();
-  void summarizeOthers();
+  void summarizeOthers(JobContext& job);
 
   SequenceLayout layout_;
   SequenceOpenOptions options_;
+  std::shared_ptr<LidarFrameFolder> lidar_;  // null when the sequence has no frame folder
   std::vector<double> lidarTimes_;
-  std::vector<std::filesystem::path> lidarFiles_;
   Trajectory trajectory_;
   std::vector<StreamSummary> summaries_;
-
-  // LRU cache of decoded frames, bounded in bytes.
-  mutable std::mutex cacheMutex_;
-  mutable std::list<std::pair<std::size_t, std::shared_ptr<const PointCloud>>> cache_;
-  mutable std::size_t cacheBytes_ = 0;
 };
 
 }  // namespace s4d

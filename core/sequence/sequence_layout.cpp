@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 
 #include "core/base/error.h"
 
@@ -45,19 +44,6 @@ fs::path pick(const std::vector<fs::path>& files, const std::string& hint, const
 }
 
 }  // namespace
-
-bool parseFrameTimestamp(const std::string& stem, double& seconds) {
-  if (stem.empty()) return false;
-  std::string s = stem;
-  // "<sec>_<frac>" is "%.3f" with '.' replaced by '_'.
-  const auto us = s.find('_');
-  if (us != std::string::npos && s.find('_', us + 1) == std::string::npos) s[us] = '.';
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0') return false;
-  seconds = v;
-  return true;
-}
 
 SequenceLayout discoverSequence(const fs::path& rootIn) {
   std::error_code ec;

@@ -36,8 +36,4 @@ struct SequenceLayout {
 // Throws FormatError if `root` is not a readable directory.
 SequenceLayout discoverSequence(const std::filesystem::path& root);
 
-// The timestamp in a LiDAR frame name ("1634710215_123.pcd" -> 1634710215.123; also plain
-// numbers "12.5.pcd" and "000123.pcd"). Returns false when the name holds no number.
-bool parseFrameTimestamp(const std::string& stem, double& seconds);
-
 }  // namespace s4d

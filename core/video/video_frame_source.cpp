@@ -12,7 +12,7 @@ VideoFrameSource::VideoFrameSource(const std::filesystem::path& path,
       reader_(path, options.reader),
       info_(reader_.info()),
       index_(reader_.index()),
-      cache_(FrameCache::megabytes(options.cacheMegabytes)) {
+      cache_(DecodedFrameCache::megabytes(options.cacheMegabytes)) {
   worker_ = std::thread([this] { workerLoop(); });
 }
 

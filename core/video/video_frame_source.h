@@ -1,5 +1,5 @@
 #pragma once
-// One video shared between threads: a VideoReader behind a mutex, a FrameCache, and a
+// One video shared between threads: a VideoReader behind a mutex, a DecodedFrameCache, and a
 // prefetch worker (std::thread + condition variable). The GUI asks for the playhead frame
 // with request(); the worker decodes it, then the next few frames, and reports each through
 // the ready callback. frame() is the blocking, thread-safe path for any caller.
@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-#include "core/video/frame_cache.h"
+#include "core/video/decoded_frame_cache.h"
 #include "core/video/video_reader.h"
 
 namespace s4d {
@@ -58,7 +58,7 @@ class VideoFrameSource {
   // before the first request; the callback must not call request() re-entrantly for long work.
   void setReadyCallback(ReadyCallback callback);
 
-  FrameCache& cache() { return cache_; }
+  DecodedFrameCache& cache() { return cache_; }
   VideoReader::Stats readerStats();
 
  private:
@@ -75,7 +75,7 @@ class VideoFrameSource {
   VideoReader reader_;
   VideoInfo info_;
   VideoIndex index_;
-  FrameCache cache_;
+  DecodedFrameCache cache_;
 
   std::mutex stateMutex_;  // guards the fields below
   std::condition_variable wake_;

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "core/base/error.h"
-#include "core/video/frame_cache.h"
+#include "core/video/decoded_frame_cache.h"
 #include "core/video/video_frame_source.h"
 #include "core/video/video_writer.h"
 #include "test_support.h"
@@ -64,9 +64,9 @@ struct Collector {
 
 }  // namespace
 
-TEST(FrameCache, EvictsLeastRecentlyUsedWithinTheByteBudget) {
+TEST(DecodedFrameCache, EvictsLeastRecentlyUsedWithinTheByteBudget) {
   // Each 10x10 RGB image is 300 bytes: a 1000-byte budget holds three.
-  FrameCache cache(1000);
+  DecodedFrameCache cache(1000);
   for (int i = 0; i < 3; ++i) cache.put({i, 0, 0}, imageOfBytes(10, 10, i));
   EXPECT_EQ(cache.size(), 3u);
   EXPECT_EQ(cache.bytesUsed(), 900u);
@@ -95,8 +95,8 @@ TEST(FrameCache, EvictsLeastRecentlyUsedWithinTheByteBudget) {
   EXPECT_EQ(cache.bytesUsed(), 0u);
 }
 
-TEST(FrameCache, ConcurrentUseKeepsTheBudget) {
-  FrameCache cache(30 * 300);
+TEST(DecodedFrameCache, ConcurrentUseKeepsTheBudget) {
+  DecodedFrameCache cache(30 * 300);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&cache, t] {
@@ -169,7 +169,7 @@ TEST(VideoFrameSource, ManyThreadsGetExactFrames) {
     });
   for (auto& t : threads) t.join();
   EXPECT_EQ(wrong.load(), 0);
-  EXPECT_LE(source.cache().bytesUsed(), FrameCache::megabytes(1));
+  EXPECT_LE(source.cache().bytesUsed(), DecodedFrameCache::megabytes(1));
 }
 
 TEST(VideoFrameSource, DestroyedWhileBusyDoesNotHang) {

@@ -20,9 +20,9 @@ struct FrameKey {
   bool operator==(const FrameKey&) const = default;
 };
 
-class FrameCache {
+class DecodedFrameCache {
  public:
-  explicit FrameCache(std::size_t budgetBytes);
+  explicit DecodedFrameCache(std::size_t budgetBytes);
 
   static std::size_t megabytes(std::size_t mb) { return mb << 20; }
 

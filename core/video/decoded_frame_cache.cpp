@@ -1,10 +1,10 @@
-#include "core/video/frame_cache.h"
+#include "core/video/decoded_frame_cache.h"
 
 namespace s4d {
 
-FrameCache::FrameCache(std::size_t budgetBytes) : budget_(budgetBytes) {}
+DecodedFrameCache::DecodedFrameCache(std::size_t budgetBytes) : budget_(budgetBytes) {}
 
-std::shared_ptr<const ImageRgb8> FrameCache::get(const FrameKey& key) {
+std::shared_ptr<const ImageRgb8> DecodedFrameCache::get(const FrameKey& key) {
   std::lock_guard lock(mutex_);
   const auto it = map_.find(key);
   if (it == map_.end()) return nullptr;
@@ -12,12 +12,12 @@ std::shared_ptr<const ImageRgb8> FrameCache::get(const FrameKey& key) {
   return it->second->frame;
 }
 
-bool FrameCache::contains(const FrameKey& key) const {
+bool DecodedFrameCache::contains(const FrameKey& key) const {
   std::lock_guard lock(mutex_);
   return map_.count(key) != 0;
 }
 
-void FrameCache::put(const FrameKey& key, std::shared_ptr<const ImageRgb8> frame) {
+void DecodedFrameCache::put(const FrameKey& key, std::shared_ptr<const ImageRgb8> frame) {
   if (!frame) return;
   const std::size_t bytes = frame->pixels.size();
   std::lock_guard lock(mutex_);
@@ -33,7 +33,7 @@ void FrameCache::put(const FrameKey& key, std::shared_ptr<const ImageRgb8> frame
   evictLocked();
 }
 
-void FrameCache::evictLocked() {
+void DecodedFrameCache::evictLocked() {
   while (used_ > budget_ && !lru_.empty()) {
     used_ -= lru_.back().bytes;
     map_.erase(lru_.back().key);
@@ -41,28 +41,28 @@ void FrameCache::evictLocked() {
   }
 }
 
-void FrameCache::clear() {
+void DecodedFrameCache::clear() {
   std::lock_guard lock(mutex_);
   lru_.clear();
   map_.clear();
   used_ = 0;
 }
 
-void FrameCache::setBudget(std::size_t budgetBytes) {
+void DecodedFrameCache::setBudget(std::size_t budgetBytes) {
   std::lock_guard lock(mutex_);
   budget_ = budgetBytes;
   evictLocked();
 }
 
-std::size_t FrameCache::budgetBytes() const {
+std::size_t DecodedFrameCache::budgetBytes() const {
   std::lock_guard lock(mutex_);
   return budget_;
 }
-std::size_t FrameCache::bytesUsed() const {
+std::size_t DecodedFrameCache::bytesUsed() const {
   std::lock_guard lock(mutex_);
   return used_;
 }
-std::size_t FrameCache::size() const {
+std::size_t DecodedFrameCache::size() const {
   std::lock_guard lock(mutex_);
   return map_.size();
 }
