@@ -11,6 +11,8 @@ void registerBuiltinCommands() {
   // One line per command file; keep them in the order `help` lists them.
   registerInfoCommand();
   registerSynthCommand();
+  registerCalibrateIntrinsicsCommand();
+  registerPnpCommand();
 }
 
 }  // namespace s4d::cli

@@ -5,5 +5,7 @@ namespace s4d::cli {
 
 void registerInfoCommand();
 void registerSynthCommand();
+void registerCalibrateIntrinsicsCommand();
+void registerPnpCommand();
 
 }  // namespace s4d::cli
