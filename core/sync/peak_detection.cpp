@@ -1,0 +1,138 @@
+#include "core/sync/peak_detection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <Eigen/Dense>
+
+#include "core/base/error.h"
+
+namespace s4d::sync {
+
+std::vector<SignalPeak> findPeaks(const std::vector<double>& times, const std::vector<double>& values,
+                                  const PeakFindOptions& options) {
+  if (times.size() != values.size())
+    throw InvalidArgument("findPeaks: " + std::to_string(times.size()) + " times but " +
+                          std::to_string(values.size()) + " values");
+  // Work on the finite samples only: a gap neither makes nor breaks a peak.
+  std::vector<std::size_t> idx;
+  idx.reserve(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(times[i])) throw InvalidArgument("findPeaks: time " + std::to_string(i) + " is not finite");
+    if (i > 0 && !(times[i] > times[i - 1]))
+      throw InvalidArgument("findPeaks: times do not increase at sample " + std::to_string(i));
+    if (std::isfinite(values[i])) idx.push_back(i);
+  }
+  const std::size_t n = idx.size();
+  auto v = [&](std::size_t k) { return values[idx[k]]; };
+  std::vector<SignalPeak> peaks;
+  std::size_t k = 1;
+  while (k + 1 < n) {
+    if (!(v(k) > v(k - 1))) {
+      ++k;
+      continue;
+    }
+    std::size_t end = k;  // plateau [k, end]
+    while (end + 1 < n && v(end + 1) == v(k)) ++end;
+    if (end + 1 < n && v(end + 1) < v(k)) {
+      const std::size_t mid = (k + end) / 2;
+      const double h = v(k);
+      double leftMin = h, rightMin = h;
+      for (std::size_t j = k; j-- > 0;) {
+        if (v(j) > h) break;
+        leftMin = std::min(leftMin, v(j));
+      }
+      for (std::size_t j = end + 1; j < n; ++j) {
+        if (v(j) > h) break;
+        rightMin = std::min(rightMin, v(j));
+      }
+      const double prominence = h - std::max(leftMin, rightMin);
+      if (prominence >= options.minProminence)
+        peaks.push_back({idx[mid], times[idx[mid]], h, prominence});
+    }
+    k = end + 1;
+  }
+  if (options.minSeparation > 0 && peaks.size() > 1) {
+    std::vector<std::size_t> order(peaks.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return peaks[a].value > peaks[b].value; });
+    std::vector<bool> keep(peaks.size(), true);
+    for (std::size_t a = 0; a < order.size(); ++a) {
+      if (!keep[order[a]]) continue;
+      for (std::size_t b = a + 1; b < order.size(); ++b)
+        if (std::abs(peaks[order[b]].time - peaks[order[a]].time) < options.minSeparation)
+          keep[order[b]] = false;
+    }
+    std::vector<SignalPeak> kept;
+    for (std::size_t i = 0; i < peaks.size(); ++i)
+      if (keep[i]) kept.push_back(peaks[i]);
+    peaks.swap(kept);
+  }
+  return peaks;
+}
+
+double refinePeakTime(const std::vector<double>& times, const std::vector<double>& values,
+                      std::size_t index, const PeakRefineOptions& options) {
+  if (times.size() != values.size() || index >= times.size())
+    throw InvalidArgument("refinePeakTime: index or lengths out of range");
+  const double t0 = times[index];
+  std::vector<std::size_t> use;
+  for (std::size_t i = index; i-- > 0 && t0 - times[i] <= options.halfWindow;)
+    if (std::isfinite(values[i])) use.push_back(i);
+  for (std::size_t i = index; i < times.size() && times[i] - t0 <= options.halfWindow; ++i)
+    if (std::isfinite(values[i])) use.push_back(i);
+  if (use.size() < 3) {
+    use.clear();
+    for (std::size_t i = index; i-- > 0;)
+      if (std::isfinite(values[i])) {
+        use.push_back(i);
+        break;
+      }
+    if (std::isfinite(values[index])) use.push_back(index);
+    for (std::size_t i = index + 1; i < times.size(); ++i)
+      if (std::isfinite(values[i])) {
+        use.push_back(i);
+        break;
+      }
+    if (use.size() < 3) return t0;
+  }
+  // Centre the times on the peak sample: conditioning with absolute (Unix) times.
+  double tp = t0;
+  if (options.knownCurvature > 0) {
+    // y + c/2 x^2 = a + b x with b = c * (tp - t0): a straight line.
+    Eigen::MatrixXd A(use.size(), 2);
+    Eigen::VectorXd y(use.size());
+    for (std::size_t r = 0; r < use.size(); ++r) {
+      const double x = times[use[r]] - t0;
+      A(r, 0) = 1;
+      A(r, 1) = x;
+      y(r) = values[use[r]] + 0.5 * options.knownCurvature * x * x;
+    }
+    const Eigen::Vector2d c = A.colPivHouseholderQr().solve(y);
+    tp = t0 + c(1) / options.knownCurvature;
+  } else {
+    Eigen::MatrixXd A(use.size(), 3);
+    Eigen::VectorXd y(use.size());
+    for (std::size_t r = 0; r < use.size(); ++r) {
+      const double x = times[use[r]] - t0;
+      A(r, 0) = 1;
+      A(r, 1) = x;
+      A(r, 2) = x * x;
+      y(r) = values[use[r]];
+    }
+    const Eigen::Vector3d c = A.colPivHouseholderQr().solve(y);
+    if (!(c(2) < 0)) return t0;
+    tp = t0 - c(1) / (2 * c(2));
+  }
+  double lo = t0, hi = t0;
+  for (const std::size_t i : use) {
+    lo = std::min(lo, times[i]);
+    hi = std::max(hi, times[i]);
+  }
+  if (!std::isfinite(tp) || tp < lo || tp > hi) return t0;
+  return tp;
+}
+
+}  // namespace s4d::sync

@@ -1,0 +1,45 @@
+#pragma once
+// Peaks of a sampled 1-D signal: local maxima with their topographic prominence (as
+// scipy.signal.find_peaks defines it) and a sub-sample peak time from a parabola fit.
+
+#include <cstddef>
+#include <vector>
+
+namespace s4d::sync {
+
+struct SignalPeak {
+  std::size_t index = 0;  // sample of the local maximum
+  double time = 0;        // refined (sub-sample) time of the maximum
+  double value = 0;       // signal at the sample
+  double prominence = 0;  // height above the higher of the two surrounding minima
+};
+
+struct PeakFindOptions {
+  double minProminence = 0.2;  // in signal units
+  // Peaks closer than this (seconds) to a higher peak are dropped (0 = keep all).
+  double minSeparation = 0.0;
+};
+
+// Local maxima of `values` sampled at increasing `times` (same length; NaN samples are
+// gaps and never peaks). Plateaus count once (their middle sample). Returns peaks in time
+// order with prominence >= options.minProminence; `time` is the sample time (see
+// refinePeakTime for sub-sample times). Throws InvalidArgument on length mismatch or
+// times that do not increase.
+std::vector<SignalPeak> findPeaks(const std::vector<double>& times, const std::vector<double>& values,
+                                  const PeakFindOptions& options = {});
+
+struct PeakRefineOptions {
+  // Samples within this many seconds of the peak sample enter the fit; when fewer than
+  // three finite samples are there, the three nearest finite samples around it are used.
+  double halfWindow = 0.15;
+  // > 0: fit h(t) = h0 - curvature/2 (t - tp)^2 with this known curvature (9.81 for a
+  // ballistic flight in metres); 0: a free least-squares parabola.
+  double knownCurvature = 0.0;
+};
+
+// Sub-sample time of the maximum near sample `index` (parabolic interpolation by least
+// squares). Falls back to the sample time when the fit is not a maximum or leaves the window.
+double refinePeakTime(const std::vector<double>& times, const std::vector<double>& values,
+                      std::size_t index, const PeakRefineOptions& options = {});
+
+}  // namespace s4d::sync

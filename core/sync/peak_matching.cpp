@@ -1,0 +1,80 @@
+#include "core/sync/peak_matching.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace s4d::sync {
+namespace {
+
+struct Alignment {
+  std::vector<std::pair<std::size_t, std::size_t>> indices;
+  double cost = 0;  // sum of squared residuals about the mean shift
+  double shift = 0;
+};
+
+Alignment align(const std::vector<double>& s, const std::vector<double>& m, double shift,
+                double tol) {
+  Alignment a;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double want = s[i] + shift;
+    while (j < m.size() && m[j] < want - tol) ++j;
+    if (j < m.size() && std::abs(m[j] - want) <= tol) {
+      // The nearer of this and the next master peak, keeping order.
+      std::size_t best = j;
+      if (j + 1 < m.size() && std::abs(m[j + 1] - want) < std::abs(m[j] - want)) best = j + 1;
+      a.indices.push_back({i, best});
+      j = best + 1;
+    }
+  }
+  double mean = 0;
+  for (const auto& [i, k] : a.indices) mean += (m[k] - s[i]) / a.indices.size();
+  for (const auto& [i, k] : a.indices) a.cost += std::pow(m[k] - s[i] - mean, 2);
+  a.shift = mean;
+  return a;
+}
+
+}  // namespace
+
+PeakMatch matchPeaks(const std::vector<double>& streamPeaksIn,
+                     const std::vector<double>& masterPeaksIn, const PeakMatchOptions& options) {
+  PeakMatch out;
+  if (streamPeaksIn.empty() || masterPeaksIn.empty()) {
+    out.message = streamPeaksIn.empty() ? "no peaks in the stream" : "no peaks on the master clock";
+    return out;
+  }
+  std::vector<double> s = streamPeaksIn, m = masterPeaksIn;
+  std::sort(s.begin(), s.end());
+  std::sort(m.begin(), m.end());
+  // Every (stream, master) pair proposes a shift; keep the one matching the most peaks.
+  std::vector<Alignment> all;
+  for (const double si : s)
+    for (const double mj : m) {
+      const double shift = mj - si;
+      if (shift < options.minShift || shift > options.maxShift) continue;
+      all.push_back(align(s, m, shift, options.tolerance));
+    }
+  Alignment best;
+  for (const Alignment& a : all)
+    if (a.indices.size() > best.indices.size() ||
+        (a.indices.size() == best.indices.size() && a.cost < best.cost))
+      best = a;
+  bool ties = false;
+  for (const Alignment& a : all)
+    if (a.indices.size() == best.indices.size() && a.indices != best.indices) ties = true;
+  if (best.indices.empty()) {
+    out.message = "no alignment of the stream peaks falls within the allowed shift";
+    return out;
+  }
+  out.indices = best.indices;
+  out.shift = best.shift;
+  for (const auto& [i, k] : best.indices) out.pairs.push_back({s[i], m[k]});
+  if (ties && s.size() > 1 && m.size() > 1) {
+    out.ambiguous = true;
+    out.message = "another alignment matches " + std::to_string(best.indices.size()) +
+                  " peaks too: confirm the pairs (the one with the smallest residuals is kept)";
+  }
+  return out;
+}
+
+}  // namespace s4d::sync

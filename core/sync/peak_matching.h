@@ -1,0 +1,33 @@
+#pragma once
+// Matching the jump peaks of a stream to those of the master clock when the counts differ
+// or the first jumps are missing: the alignment whose shift maps the most stream peaks onto
+// master peaks (the pattern of jump intervals), ties broken by the smallest residuals.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/sync/clock_model.h"
+
+namespace s4d::sync {
+
+struct PeakMatchOptions {
+  double tolerance = 0.12;  // seconds between a shifted stream peak and its master peak
+  // Search shifts only within [minShift, maxShift] (master - stream, seconds); the default
+  // allows any.
+  double minShift = -1e300, maxShift = 1e300;
+};
+
+struct PeakMatch {
+  std::vector<PeakPair> pairs;                          // in time order
+  std::vector<std::pair<std::size_t, std::size_t>> indices;  // (stream, master) peak indices
+  double shift = 0;        // mean master - stream of the pairs
+  bool ambiguous = false;  // another alignment matched as many peaks
+  std::string message;     // why nothing matched, or what is ambiguous
+};
+
+// One-to-one, order-keeping. Empty `pairs` (with a message) when either list is empty.
+PeakMatch matchPeaks(const std::vector<double>& streamPeaks, const std::vector<double>& masterPeaks,
+                     const PeakMatchOptions& options = {});
+
+}  // namespace s4d::sync

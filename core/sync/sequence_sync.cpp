@@ -1,0 +1,162 @@
+#include "core/sync/sequence_sync.h"
+
+#include <cmath>
+#include <map>
+
+#include "core/base/error.h"
+#include "core/body/procedural_body.h"
+#include "core/formats/mot_text.h"
+#include "core/labels/labels.h"
+#include "core/npz/npz.h"
+
+namespace s4d::sync {
+namespace fs = std::filesystem;
+namespace {
+
+// The first file in `dir` whose name ends with `suffix` (sorted by name), or empty.
+fs::path findEnding(const fs::path& dir, const std::string& suffix) {
+  std::vector<fs::path> hits;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (e.is_regular_file() && n.size() >= suffix.size() &&
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      hits.push_back(e.path());
+  }
+  std::sort(hits.begin(), hits.end());
+  return hits.empty() ? fs::path() : hits.front();
+}
+
+SmplMotion readImuNpz(const fs::path& path) {
+  const NpzReader npz(path);
+  for (const char* key : {"poses", "trans"})
+    if (!npz.contains(key)) throw FormatError(path.string(), std::string("no array '") + key + "'");
+  const NpyArray poses = npz.read("poses"), trans = npz.read("trans");
+  poses.expectShape({-1, 72});
+  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
+  poses.expectFinite();
+  trans.expectFinite();
+  SmplMotion m;
+  const std::vector<double> p = poses.toDoubles(), t = trans.toDoubles();
+  m.poses.resize(poses.dim(0));
+  m.trans.resize(poses.dim(0));
+  for (std::size_t k = 0; k < m.poses.size(); ++k) {
+    std::copy_n(p.begin() + 72 * k, 72, m.poses[k].begin());
+    m.trans[k] = Eigen::Vector3d(t[3 * k], t[3 * k + 1], t[3 * k + 2]);
+  }
+  if (npz.contains("betas")) {
+    const NpyArray b = npz.read("betas");
+    b.expectFinite();
+    const std::vector<double> v = b.toDoubles();
+    for (std::size_t i = 0; i < std::min<std::size_t>(10, v.size()); ++i) m.betas[i] = v[i];
+  }
+  m.framerate = 100.0;
+  if (npz.contains("mocap_framerate")) {
+    const NpyArray r = npz.read("mocap_framerate");
+    r.expectFinite();
+    if (r.count() != 1 || !(r.valueAt(0) > 0))
+      throw FormatError(path.string(), "mocap_framerate must be one positive number");
+    m.framerate = r.valueAt(0);
+  }
+  return m;
+}
+
+void finishStream(StreamSync& s, const std::vector<double>& lidarPeaks,
+                  const SequenceSyncOptions& o) {
+  s.match = matchPeaks(s.peaks, lidarPeaks, o.match);
+  if (s.match.pairs.empty()) {
+    s.message = s.stream + ": no peaks matched the LiDAR peaks: " + s.match.message;
+    return;
+  }
+  s.fit = fitClock(s.match.pairs, o.fit);
+  s.message = s.match.message;
+}
+
+}  // namespace
+
+SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions& o) {
+  const fs::path labelsPath = findEnding(dir, "_labels.pkl");
+  if (labelsPath.empty())
+    throw InvalidArgument("sync: " + dir.string() + " holds no <seq>_labels.pkl");
+  const labels::Labels L = labels::readLabels(labelsPath);
+  SequenceSync out;
+  out.video.stream = "video";
+  out.imu.stream = "imu";
+
+  // LiDAR: the master clock.
+  if (!o.lidarPeaks.empty()) {
+    out.lidarPeaks = o.lidarPeaks;
+    out.lidarScores.assign(o.lidarPeaks.size(), 1.0);
+  } else {
+    const auto& traj = L.firstPerson.lidarTraj;
+    std::vector<double> times(traj.size());
+    for (std::size_t i = 0; i < traj.size(); ++i) times[i] = traj[i][8];
+    std::map<std::int64_t, std::size_t> indexOfId;
+    for (std::size_t i = 0; i < L.frameNum.size(); ++i) indexOfId[L.frameNum[i]] = i;
+    std::vector<std::vector<Eigen::Vector3f>> pts(times.size());
+    const auto& sp = L.secondPerson;
+    for (std::size_t k = 0; k < sp.pointFrame.size() && k < sp.pointClouds.size(); ++k) {
+      const auto it = indexOfId.find(sp.pointFrame[k]);
+      if (it != indexOfId.end() && it->second < pts.size()) pts[it->second] = sp.pointClouds[k];
+    }
+    for (const PeakCandidate& c : lidarJumpCandidates(times, pts, o.lidar)) {
+      out.lidarPeaks.push_back(c.time);
+      out.lidarScores.push_back(c.score);
+    }
+  }
+  if (out.lidarPeaks.empty())
+    throw InvalidArgument("sync: no jump found in the LiDAR stream of " + dir.string() +
+                          ": give the peak times (--lidar-peaks)");
+
+  // IMU: jumps in the mocap motion at its native rate.
+  const fs::path imuPath = findEnding(dir / "mocap_data", ".npz");
+  if (imuPath.empty()) {
+    out.imu.message = "imu: no mocap_data/*.npz";
+  } else {
+    const BodyModel model =
+        o.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(o.modelNpz);
+    const SmplMotion motion = readImuNpz(imuPath);
+    for (const JumpPeak& j : detectJumpPeaks(computeFootHeights(model, motion), o.imu)) {
+      out.imu.peaks.push_back(j.time);
+      out.imu.peakScores.push_back(1.0);
+    }
+    finishStream(out.imu, out.lidarPeaks, o);
+  }
+
+  // Video: the performer's box from the tracked detections.
+  if (!o.videoPeaks.empty()) {
+    out.video.peaks = o.videoPeaks;
+    out.video.peakScores.assign(o.videoPeaks.size(), 1.0);
+    finishStream(out.video, out.lidarPeaks, o);
+  } else {
+    const fs::path motPath = findEnding(dir, "_tracks_mot.txt");
+    const double fps = L.rgbInfo ? L.rgbInfo->camera.fps : 0;
+    if (motPath.empty() || !(fps > 0)) {
+      out.video.message = "video: no <seq>_tracks_mot.txt or no RGB_info fps";
+    } else {
+      const std::vector<Detection> dets = readMot(motPath);
+      int frames = 0;
+      for (const Detection& d : dets) frames = std::max(frames, d.frame + 1);
+      std::vector<std::pair<int, Box2d>> hints;
+      if (L.rgbFrames)
+        for (std::size_t i = 0; i < L.rgbFrames->bbox.size(); ++i) {
+          if (!L.rgbFrames->bbox[i] || i >= L.rgbFrames->fileBasename.size()) continue;
+          const double t = std::atof(L.rgbFrames->fileBasename[i].c_str());
+          hints.push_back({static_cast<int>(std::lround(t * fps)), *L.rgbFrames->bbox[i]});
+        }
+      std::vector<double> times(frames);
+      for (int j = 0; j < frames; ++j) times[j] = j / fps;
+      VideoPeakOptions vo = o.video;
+      if (vo.imageHeight == 0 && L.rgbInfo) vo.imageHeight = L.rgbInfo->camera.height;
+      for (const PeakCandidate& c :
+           videoJumpCandidates(times, performerBoxes(dets, hints, frames), vo)) {
+        out.video.peaks.push_back(c.time);
+        out.video.peakScores.push_back(c.score);
+      }
+      finishStream(out.video, out.lidarPeaks, o);
+    }
+  }
+  return out;
+}
+
+}  // namespace s4d::sync

@@ -1,0 +1,51 @@
+#pragma once
+// Synchronization of a SLOPER4D sequence folder by its jumps: IMU jumps from the mocap
+// npz (foot heights by forward kinematics), LiDAR and video suggestions (or the
+// annotator's peak times), matched to the LiDAR peaks (the master clock) and fitted into
+// one clock model per stream.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/sync/clock_model.h"
+#include "core/sync/jump_peaks.h"
+#include "core/sync/peak_matching.h"
+#include "core/sync/stream_peaks.h"
+
+namespace s4d::sync {
+
+struct SequenceSyncOptions {
+  std::filesystem::path modelNpz;  // SMPL-layout body model; empty = the procedural body
+  // The annotator's peak times (master clock / video clock); empty = the suggestions.
+  std::vector<double> lidarPeaks, videoPeaks;
+  JumpPeakOptions imu;
+  LidarPeakOptions lidar;
+  VideoPeakOptions video;
+  PeakMatchOptions match;
+  ClockFitOptions fit;
+};
+
+struct StreamSync {
+  std::string stream;                 // "video" or "imu"
+  std::vector<double> peaks;          // on the stream's clock
+  std::vector<double> peakScores;     // per peak (1 for given or IMU peaks)
+  PeakMatch match;                    // against the LiDAR peaks
+  std::optional<ClockFit> fit;        // empty when nothing matched (see message)
+  std::string message;
+};
+
+struct SequenceSync {
+  std::vector<double> lidarPeaks;  // master clock (LiDAR, absolute seconds)
+  std::vector<double> lidarScores;
+  StreamSync video, imu;
+};
+
+// Throws FormatError for unreadable files and InvalidArgument when the folder has no
+// labels pickle or no LiDAR peaks at all. A stream without matched peaks gets no fit and
+// a message (never an identity model).
+SequenceSync synchronizeSequence(const std::filesystem::path& sequenceDir,
+                                 const SequenceSyncOptions& options = {});
+
+}  // namespace s4d::sync

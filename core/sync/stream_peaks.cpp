@@ -1,0 +1,127 @@
+#include "core/sync/stream_peaks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "core/base/error.h"
+#include "core/sync/peak_detection.h"
+
+namespace s4d::sync {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<PeakCandidate> candidates(const std::vector<double>& times,
+                                      const std::vector<double>& signal, double minProminence,
+                                      double halfWindow, double curvature) {
+  PeakFindOptions find;
+  find.minProminence = minProminence;
+  find.minSeparation = 2 * halfWindow;
+  std::vector<PeakCandidate> out;
+  for (const SignalPeak& p : findPeaks(times, signal, find)) {
+    PeakRefineOptions refine;
+    refine.halfWindow = halfWindow;
+    refine.knownCurvature = curvature;
+    PeakCandidate c;
+    c.time = refinePeakTime(times, signal, p.index, refine);
+    c.prominence = p.prominence;
+    // Coverage: finite samples in the window over the samples there.
+    int total = 0, finite = 0;
+    for (std::size_t i = 0; i < times.size(); ++i)
+      if (std::abs(times[i] - times[p.index]) <= halfWindow) {
+        ++total;
+        finite += std::isfinite(signal[i]) ? 1 : 0;
+      }
+    const double coverage = total ? double(finite) / total : 0;
+    c.score = coverage * std::min(1.0, p.prominence / (2 * minProminence));
+    out.push_back(c);
+  }
+  return out;
+}
+
+double iou(const Box2d& a, const Box2d& b) {
+  const double w = std::min(a.x2, b.x2) - std::max(a.x1, b.x1);
+  const double h = std::min(a.y2, b.y2) - std::max(a.y1, b.y1);
+  if (w <= 0 || h <= 0) return 0;
+  const double inter = w * h;
+  return inter / (a.area() + b.area() - inter);
+}
+}  // namespace
+
+std::vector<PeakCandidate> lidarJumpCandidates(const std::vector<double>& times,
+                                               const std::vector<std::vector<Eigen::Vector3f>>& points,
+                                               const LidarPeakOptions& options) {
+  if (times.size() != points.size())
+    throw InvalidArgument("lidarJumpCandidates: " + std::to_string(times.size()) + " times but " +
+                          std::to_string(points.size()) + " point sets");
+  std::vector<double> low(times.size(), kNaN);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (static_cast<int>(points[i].size()) < options.minPoints) continue;
+    float z = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector3f& p : points[i])
+      if (std::isfinite(p.z())) z = std::min(z, p.z());
+    if (std::isfinite(z)) low[i] = z;
+  }
+  return candidates(times, low, options.minProminence, options.halfWindow, options.gravity);
+}
+
+std::vector<PeakCandidate> videoJumpCandidates(const std::vector<double>& times,
+                                               const std::vector<std::optional<Box2d>>& boxes,
+                                               const VideoPeakOptions& options) {
+  if (times.size() != boxes.size())
+    throw InvalidArgument("videoJumpCandidates: " + std::to_string(times.size()) + " times but " +
+                          std::to_string(boxes.size()) + " boxes");
+  std::vector<double> heights;
+  for (const auto& b : boxes)
+    if (b && b->height() > 0 && std::isfinite(b->height())) heights.push_back(b->height());
+  if (heights.empty()) return {};
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  const double bodyPx = heights[heights.size() / 2];
+  // Image rows grow downwards: the feet rising is -y2.
+  std::vector<double> signal(times.size(), kNaN);
+  for (std::size_t j = 0; j < boxes.size(); ++j) {
+    const auto& b = boxes[j];
+    if (!b || !(b->height() > 0)) continue;
+    const bool clipped = options.imageHeight > 0 && b->y2 >= options.imageHeight - 1;
+    signal[j] = -(clipped ? b->y1 + bodyPx : b->y2) / bodyPx;
+  }
+  return candidates(times, signal, options.minProminence, options.halfWindow,
+                    9.81 / options.bodyHeight);
+}
+
+std::vector<std::optional<Box2d>> performerBoxes(const std::vector<Detection>& detections,
+                                                 const std::vector<std::pair<int, Box2d>>& hints,
+                                                 int frameCount) {
+  std::multimap<int, const Detection*> byFrame;
+  std::map<int, double> trackScore;
+  for (const Detection& d : detections) {
+    byFrame.emplace(d.frame, &d);
+    if (hints.empty()) trackScore[d.trackId] += 1;
+  }
+  for (const auto& [frame, box] : hints) {
+    auto [a, b] = byFrame.equal_range(frame);
+    for (auto it = a; it != b; ++it) {
+      const double o = iou(it->second->box, box);
+      if (o > 0.5) trackScore[it->second->trackId] += o;
+    }
+  }
+  // Tracks holding at least a tenth of the best track's evidence belong to the performer
+  // (the tracker may switch identities).
+  double bestScore = 0;
+  for (const auto& [id, s] : trackScore) bestScore = std::max(bestScore, s);
+  std::vector<std::optional<Box2d>> out(std::max(0, frameCount));
+  std::vector<double> chosen(out.size(), -1);
+  for (const Detection& d : detections) {
+    if (d.frame < 0 || d.frame >= frameCount || d.trackId < 0) continue;
+    const auto it = trackScore.find(d.trackId);
+    if (it == trackScore.end() || it->second < 0.1 * bestScore || bestScore <= 0) continue;
+    if (it->second > chosen[d.frame]) {
+      chosen[d.frame] = it->second;
+      out[d.frame] = d.box;
+    }
+  }
+  return out;
+}
+
+}  // namespace s4d::sync
