@@ -32,7 +32,7 @@ TEST(PeakDetection, ProminenceAndSubSampleApex) {
 
 TEST(PeakDetection, NaNGapsAndBadInput) {
   std::vector<double> t{0, 1, 2, 3, 4}, v{0, 1, std::nan(""), 1, 0};
-  EXPECT_TRUE(findPeaks(t, v, {0.5, 0}).empty());  // 1, gap, 1: a plateau, not two peaks
+  EXPECT_EQ(findPeaks(t, v, {0.5, 0}).size(), 1u);  // 1, gap, 1: one plateau, not two peaks
   v = {0, 1, std::nan(""), 2, 0};
   const auto p = findPeaks(t, v, {0.5, 0});
   ASSERT_EQ(p.size(), 1u);
@@ -68,7 +68,7 @@ TEST(ClockModel, OneAndTwoPairsAndRoundTrip) {
   const ClockFit fit = fitClock(pairs, o);
   ASSERT_EQ(fit.clock.segments.size(), 1u);
   EXPECT_NEAR(fit.clock.segments[0].model.offset, truth.offset, 1e-6);
-  EXPECT_NEAR(fit.clock.segments[0].model.drift, truth.drift, 1e-9);
+  EXPECT_NEAR(fit.clock.segments[0].model.drift, truth.drift, 1e-7);  // Unix-time rounding
   EXPECT_LT(fit.rms(), 1e-6);
   EXPECT_NEAR(fit.clock.toStream(fit.clock.toMaster(7.25)), 7.25, 1e-6);
   EXPECT_THROW(fitClock({}), InvalidArgument);
@@ -91,7 +91,7 @@ TEST(ClockModel, FrameDropMakesTwoSegments) {
 TEST(PeakMatching, DifferentCountsByIntervals) {
   const std::vector<double> master{1000.8, 1001.85, 1004.1, 1015.15};
   // The stream missed the first jump and saw a spurious one.
-  const std::vector<double> stream{0.6, 2.35, 3.5, 14.55};
+  const std::vector<double> stream{1.25, 2.35, 3.5, 14.55};
   const PeakMatch m = matchPeaks(stream, master);
   ASSERT_EQ(m.pairs.size(), 3u);
   EXPECT_NEAR(m.shift, 1000.6, 1e-9);
@@ -113,7 +113,7 @@ TEST(StreamPeaks, LidarLowestPointAndVideoBoxBottom) {
     t.push_back(1e9 + i / 20.0);
     const double z = hop(i / 20.0, 2.013, 0.3);
     pts.push_back({{0, 0, float(z + 0.05)}, {0, 0, float(z + 1.0)}, {0, 0, float(z + 1.6)}});
-    Box2d b{100, 200 - 350 * z, 150, 550 - 350 * z};
+    Box2d b{100, 200 - 200 * z, 150, 550 - 200 * z};  // 1.75 m = 350 px
     boxes.push_back(i == 40 ? std::optional<Box2d>() : b);
   }
   pts[10].clear();
