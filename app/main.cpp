@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   QCommandLineOption demo("demo", "Open the built-in demo sequence (generated on first use).");
   QCommandLineOption logLevel("log-level", "debug, info, warning or error (default info).", "level", "info");
   QCommandLineOption logFile("log-file", "Also write the log to this file.", "file");
-  parser.addOptions({demo, logLevel, logFile});
+  QCommandLineOption project("project", "Project file to use (default: <sequence>/<sequence>.s4dproj).", "file");
+  parser.addOptions({demo, logLevel, logFile, project});
   if (!parser.parse(QApplication::arguments())) {
     std::cerr << "error: " << parser.errorText().toStdString() << "\n" << parser.helpText().toStdString();
     return 2;
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   s4d::log::info("SLOPER4D Studio ", S4D_VERSION_STRING, " starting; platform ", QApplication::platformName().toStdString());
 
   s4d::app::MainWindow window;
+  if (parser.isSet(project)) window.setProjectFileOverride(parser.value(project));
   window.show();
   const QStringList positional = parser.positionalArguments();
   if (positional.size() > 1) {

@@ -10,14 +10,17 @@
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
+#include <QThread>
 
 #include "app/demo_sequence.h"
 #include "app/jobs/job_runner.h"
 #include "app/jobs/job_status_widget.h"
+#include "app/project/project_session.h"
 #include "app/window/action_registry.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
 #include "core/base/version.h"
+#include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/panels/inspector_panel.h"
@@ -45,6 +48,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
   statusBar()->addPermanentWidget(frameLabel_);
+  projectLabel_ = new QLabel(tr("no project"), this);
+  projectLabel_->setObjectName("projectState");
+  statusBar()->addPermanentWidget(projectLabel_);
+  onProjectChanged();
   connect(playback_, &ui::PlaybackController::currentFrameChanged, this, [this](int f, double t) {
     frameLabel_->setText(tr("frame %1 / %2   t = %3 s").arg(f).arg(playback_->frameCount()).arg(t, 0, 'f', 3));
   });
@@ -58,7 +65,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->showMessage(tr("3D view: %1").arg(ui::ViewportWidget::backendName(viewport_->backend())), 5000);
 }
 
-MainWindow::~MainWindow() { jobs_->cancelAll(); }
+MainWindow::~MainWindow() {
+  jobs_->cancelAll();
+  jobs_->waitForDone();  // workers may still reference the old sequence
+}
 
 void MainWindow::createPanes() {
   viewport_ = new ui::ViewportWidget(this);
@@ -91,6 +101,26 @@ void MainWindow::createActions() {
   connect(a->add("file.demo", tr("Open &Demo Sequence"), tr("File"), QKeySequence(tr("Ctrl+Shift+D"))),
           &QAction::triggered, this, &MainWindow::openDemo);
   connect(a->add("file.quit", tr("&Quit"), tr("File"), QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
+
+  connect(a->add("edit.undo", tr("&Undo"), tr("Edit"), QKeySequence::Undo), &QAction::triggered, this, [this] {
+    if (project_) project_->undo();
+  });
+  connect(a->add("edit.redo", tr("&Redo"), tr("Edit"), QKeySequence(tr("Ctrl+Shift+Z"))), &QAction::triggered, this, [this] {
+    if (project_) project_->redo();
+  });
+  connect(a->add("review.bookmark", tr("Toggle bookmark at playhead"), tr("Review"), QKeySequence(Qt::Key_B)),
+          &QAction::triggered, this, [this] {
+            if (!project_) return showError(tr("No project"), tr("Open a sequence with a writable project to add bookmarks."));
+            try {
+              project_->toggleBookmark(playback_->currentFrame(), playback_->currentTime());
+            } catch (const std::exception& e) {
+              showError(tr("Cannot save the bookmark"), QString::fromUtf8(e.what()));
+            }
+          });
+  connect(a->add("review.nextBookmark", tr("Next bookmark"), tr("Review"), QKeySequence(Qt::Key_N)), &QAction::triggered,
+          this, [this] { jumpToBookmark(+1); });
+  connect(a->add("review.prevBookmark", tr("Previous bookmark"), tr("Review"), QKeySequence(tr("Shift+N"))),
+          &QAction::triggered, this, [this] { jumpToBookmark(-1); });
 
   auto* pb = playback_;
   connect(a->add("play.toggle", tr("Play / Pause"), tr("Playback"), QKeySequence(Qt::Key_Space)), &QAction::triggered, pb,
@@ -142,6 +172,11 @@ void MainWindow::createMenus() {
   file->addAction(a->action("file.demo"));
   file->addSeparator();
   file->addAction(a->action("file.quit"));
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addAction(a->action("edit.undo"));
+  edit->addAction(a->action("edit.redo"));
+  QMenu* review = menuBar()->addMenu(tr("&Review"));
+  for (const char* id : {"review.bookmark", "review.prevBookmark", "review.nextBookmark"}) review->addAction(a->action(id));
   QMenu* play = menuBar()->addMenu(tr("&Playback"));
   for (const char* id : {"play.toggle", "play.prev", "play.next", "play.prev10", "play.next10", "play.start", "play.end",
                          "play.goto", "play.slower", "play.faster"})
@@ -163,14 +198,29 @@ void MainWindow::openSequence(const QString& folder) {
     std::shared_ptr<Sequence> sequence;
     std::shared_ptr<VideoFrameSource> video;
     QString videoProblem;
+    std::unique_ptr<ProjectSession> project;
+    QString projectProblem;
   };
   auto result = std::make_shared<Opened>();
   const std::filesystem::path path = folder.toStdString();
+  const std::filesystem::path projectOverride = projectOverride_.toStdString();
+  QThread* guiThread = thread();
+  // Release the previous project first: its lock must not block reopening the same sequence.
+  setProject(nullptr, {});
   jobs_->submit(
       tr("Opening %1").arg(folder),
-      [result, path](JobContext& job) {
+      [result, path, projectOverride, guiThread](JobContext& job) {
         SubJobContext seqJob(job, 0.0, 0.6);
         result->sequence = Sequence::open(path, {}, &seqJob);
+        job.reportProgress(0.6, "opening the project");
+        try {
+          result->project = ProjectSession::open(projectOverride.empty()
+                                                     ? result->sequence->layout().defaultProjectFile()
+                                                     : projectOverride);
+          result->project->moveToThread(guiThread);
+        } catch (const std::exception& e) {
+          result->projectProblem = QString::fromUtf8(e.what());
+        }
         const auto& video = result->sequence->layout().video;
         if (!video.empty()) {
           job.reportProgress(0.7, "indexing video");
@@ -183,6 +233,7 @@ void MainWindow::openSequence(const QString& folder) {
       },
       [this, result, folder] {
         sequenceView_->setSequence(result->sequence, result->video, result->videoProblem);
+        setProject(std::move(result->project), result->projectProblem);
         inspector_->setSection(tr("Sequence"), {});
         ui::InspectorPanel::Rows rows;
         for (const auto& s : result->sequence->summaries())
@@ -215,6 +266,53 @@ void MainWindow::openDemo() {
         if (!cancelled) showError(tr("Cannot generate the demo"), message);
         emit sequenceFailed(message);
       });
+}
+
+void MainWindow::setProject(std::unique_ptr<ProjectSession> project, const QString& problem) {
+  project_ = std::move(project);
+  if (project_) connect(project_.get(), &ProjectSession::changed, this, &MainWindow::onProjectChanged);
+  if (!problem.isEmpty())
+    showError(tr("The project cannot be opened"),
+              tr("%1\n\nThe sequence is open for viewing; edits are disabled so nothing can be lost.").arg(problem));
+  onProjectChanged();
+}
+
+void MainWindow::onProjectChanged() {
+  QAction* undo = actions_->action("edit.undo");
+  QAction* redo = actions_->action("edit.redo");
+  const bool can = project_ != nullptr;
+  undo->setEnabled(can && project_->undoStack().canUndo());
+  redo->setEnabled(can && project_->undoStack().canRedo());
+  undo->setText(undo->isEnabled() ? tr("&Undo %1").arg(QString::fromStdString(project_->undoStack().undoText())) : tr("&Undo"));
+  redo->setText(redo->isEnabled() ? tr("&Redo %1").arg(QString::fromStdString(project_->undoStack().redoText())) : tr("&Redo"));
+  actions_->action("review.bookmark")->setEnabled(can);
+  if (!can) {
+    projectLabel_->setText(tr("no project (read only)"));
+    sequenceView_->setBookmarks({});
+    return;
+  }
+  // Every edit is written through when it is made: the project is always saved.
+  projectLabel_->setText(tr("project %1: %2 edits, all saved")
+                             .arg(QString::fromStdString(project_->file().filename().string()))
+                             .arg(project_->undoStack().index()));
+  std::vector<double> times;
+  const auto& frameTimes = playback_->frameTimes();
+  for (int f : project_->bookmarkFrames())
+    if (f >= 0 && f < static_cast<int>(frameTimes.size())) times.push_back(frameTimes[static_cast<std::size_t>(f)]);
+  sequenceView_->setBookmarks(std::move(times));
+}
+
+void MainWindow::jumpToBookmark(int direction) {
+  if (!project_) return;
+  const auto frames = project_->bookmarkFrames();
+  const int cur = playback_->currentFrame();
+  if (direction > 0) {
+    for (int f : frames)
+      if (f > cur) return playback_->setCurrentFrame(f);
+  } else {
+    for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+      if (*it < cur) return playback_->setCurrentFrame(*it);
+  }
 }
 
 void MainWindow::showError(const QString& title, const QString& message) {

@@ -27,6 +27,7 @@ namespace s4d::app {
 
 class ActionRegistry;
 class JobRunner;
+class ProjectSession;
 class SequenceViewController;
 
 class MainWindow : public QMainWindow {
@@ -39,6 +40,9 @@ class MainWindow : public QMainWindow {
   void openSequence(const QString& folder);
   // Generates the built-in demo once (cached) and opens it.
   void openDemo();
+  // Use this project file for the next sequence instead of <seq>/<seq>.s4dproj.
+  void setProjectFileOverride(const QString& file) { projectOverride_ = file; }
+  ProjectSession* project() const { return project_.get(); }
 
   ui::ViewportWidget* viewport() const { return viewport_; }
   ui::VideoPane* videoPane() const { return videoPane_; }
@@ -64,6 +68,9 @@ class MainWindow : public QMainWindow {
   void rememberRecent(const QString& folder);
   void rebuildRecentMenu();
   void goToFrameDialog();
+  void setProject(std::unique_ptr<ProjectSession> project, const QString& problem);
+  void onProjectChanged();
+  void jumpToBookmark(int direction);
 
   ui::ViewportWidget* viewport_ = nullptr;
   ui::VideoPane* videoPane_ = nullptr;
@@ -76,6 +83,9 @@ class MainWindow : public QMainWindow {
   SequenceViewController* sequenceView_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QLabel* frameLabel_ = nullptr;
+  QLabel* projectLabel_ = nullptr;
+  std::unique_ptr<ProjectSession> project_;
+  QString projectOverride_;
 };
 
 }  // namespace s4d::app

@@ -141,6 +141,11 @@ void SequenceViewController::onVideoFrame(int frame, QImage image, QString error
   emit videoFrameShown(frame);
 }
 
+void SequenceViewController::setBookmarks(std::vector<double> times) {
+  bookmarks_ = std::move(times);
+  if (sequence_) buildTimelineLanes();
+}
+
 void SequenceViewController::buildTimelineLanes() {
   std::vector<ui::TimelineLane> lanes;
   ui::TimelineLane lidar{tr("LiDAR"), QColor(110, 180, 250), sequence_->lidarTimes(), {}};
@@ -154,6 +159,7 @@ void SequenceViewController::buildTimelineLanes() {
     for (int i = 0; i < idx.frameCount(); ++i) v.instants.push_back(t0 + idx.seconds(i));
     lanes.push_back(std::move(v));
   }
+  lanes.push_back(ui::TimelineLane{tr("Bookmarks"), QColor(250, 170, 60), bookmarks_, {}});
   panes_.timeline->setLanes(std::move(lanes));
 }
 

@@ -46,6 +46,8 @@ class SequenceViewController : public QObject {
   void setSequence(std::shared_ptr<const Sequence> sequence, std::shared_ptr<VideoFrameSource> video,
                    const QString& videoProblem = {});
   void clear();
+  // Master times of the bookmarks, shown as their own timeline lane.
+  void setBookmarks(std::vector<double> times);
 
   const Sequence* sequence() const { return sequence_.get(); }
   // The LiDAR frame the 3D view shows now (-1 before the first one arrived).
@@ -75,6 +77,7 @@ class SequenceViewController : public QObject {
   std::unique_ptr<ui::PointCloudLayer> lidarLayer_;
   std::unique_ptr<ui::TrajectoryLayer> trajectoryLayer_;
   std::unique_ptr<ui::LatestRequestWorker> cloudWorker_;
+  std::vector<double> bookmarks_;
   int wantedVideoFrame_ = -1;
   int wantedLidarFrame_ = -1;
   bool cameraInitialized_ = false;

@@ -11,6 +11,7 @@
 #include <QTest>
 
 #include "app/jobs/job_runner.h"
+#include "app/project/project_session.h"
 #include "app/window/action_registry.h"
 #include "app/window/main_window.h"
 #include "app/window/sequence_view_controller.h"
@@ -104,13 +105,55 @@ class MainWindowTest : public QObject {
     w.close();
   }
 
+  void bookmarksAreUndoableAndSurviveARestart() {
+    const std::filesystem::path projectFile = (dir_->path() / "bookmarks.s4dproj");
+    {
+      app::MainWindow w;
+      w.setProjectFileOverride(QString::fromStdString(projectFile.string()));
+      QSignalSpy opened(&w, &app::MainWindow::sequenceOpened);
+      w.openSequence(seq_);
+      QVERIFY(opened.wait(60000));
+      QVERIFY(w.project());
+      w.playback()->setCurrentFrame(12);
+      w.actions()->action("review.bookmark")->trigger();
+      w.playback()->setCurrentFrame(30);
+      w.actions()->action("review.bookmark")->trigger();
+      QCOMPARE(w.project()->bookmarkFrames(), (std::vector<int>{12, 30}));
+      QCOMPARE(w.timeline()->lanes().back().name, QString("Bookmarks"));
+      QCOMPARE(w.timeline()->lanes().back().instants.size(), std::size_t(2));
+      QVERIFY(w.actions()->action("edit.undo")->text().contains("Bookmark frame 30"));
+      w.actions()->action("edit.undo")->trigger();
+      QCOMPARE(w.project()->bookmarkFrames(), (std::vector<int>{12}));
+      w.actions()->action("edit.redo")->trigger();
+      QCOMPARE(w.project()->bookmarkFrames(), (std::vector<int>{12, 30}));
+      w.actions()->action("edit.undo")->trigger();  // leave one undone step: redo must survive too
+      w.playback()->setCurrentFrame(0);
+      w.actions()->action("review.nextBookmark")->trigger();
+      QCOMPARE(w.playback()->currentFrame(), 12);
+    }
+    // A new studio on the same project: the edits and the undo history are there.
+    app::MainWindow w;
+    w.setProjectFileOverride(QString::fromStdString(projectFile.string()));
+    QSignalSpy opened(&w, &app::MainWindow::sequenceOpened);
+    w.openSequence(seq_);
+    QVERIFY(opened.wait(60000));
+    QVERIFY(w.project());
+    QCOMPARE(w.project()->bookmarkFrames(), (std::vector<int>{12}));
+    QVERIFY(w.actions()->action("edit.redo")->isEnabled());
+    w.actions()->action("edit.redo")->trigger();
+    QCOMPARE(w.project()->bookmarkFrames(), (std::vector<int>{12, 30}));
+    w.actions()->action("edit.undo")->trigger();
+    w.actions()->action("edit.undo")->trigger();
+    QVERIFY(w.project()->bookmarkFrames().empty());
+  }
+
   void shortcutConflictsAreRefused() {
     app::MainWindow w;
     const QString problem = w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_D));
     QVERIFY(problem.contains("Previous frame"));
     QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_F));
-    QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_N)).isEmpty());
-    QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_N));
+    QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_J)).isEmpty());
+    QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_J));
     QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_F)).isEmpty());
     w.actions()->action("help.shortcuts")->trigger();
     QTRY_VERIFY(w.findChild<QDialog*>("shortcutsDialog"));
