@@ -93,8 +93,8 @@ ClockFit fitClock(std::vector<PeakPair> pairs, const ClockFitOptions& options) {
             [](const PeakPair& a, const PeakPair& b) { return a.stream < b.stream; });
   for (std::size_t i = 1; i < pairs.size(); ++i)
     if (pairs[i].stream == pairs[i - 1].stream && pairs[i].master != pairs[i - 1].master)
-      throw InvalidArgument("fitClock: two peaks at stream time " + std::to_string(pairs[i].stream) +
-                            " map to different master times");
+      throw InvalidArgument("fitClock: two peaks at stream time " +
+                            std::to_string(pairs[i].stream) + " map to different master times");
 
   // Greedy segmentation: a pair far off the model of its segment so far starts a new one.
   std::vector<std::size_t> bounds{0};
@@ -117,10 +117,10 @@ ClockFit fitClock(std::vector<PeakPair> pairs, const ClockFitOptions& options) {
                            : 0.5 * (pairs[bounds[k] - 1].stream + pairs[bounds[k]].stream);
     fit.clock.segments.push_back(s);
     if (k > 0)
-      fit.notes.push_back("frame drop between stream times " +
-                          std::to_string(pairs[bounds[k] - 1].stream) + " and " +
-                          std::to_string(pairs[bounds[k]].stream) + " s: " +
-                          std::to_string(models[k].offset - models[k - 1].offset) + " s lost");
+      fit.notes.push_back(
+          "frame drop between stream times " + std::to_string(pairs[bounds[k] - 1].stream) +
+          " and " + std::to_string(pairs[bounds[k]].stream) +
+          " s: " + std::to_string(models[k].offset - models[k - 1].offset) + " s lost");
   }
   for (std::size_t k = 0; k + 1 < bounds.size(); ++k)
     for (std::size_t i = bounds[k]; i < bounds[k + 1]; ++i) {

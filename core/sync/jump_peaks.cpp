@@ -67,7 +67,8 @@ std::vector<JumpPeak> detectJumpPeaks(const FootHeights& feet, const JumpPeakOpt
     while (r + 1 < right.size() && right[r + 1].time <= l.time) ++r;
     const SignalPeak* best = nullptr;
     for (std::size_t c = r; c < std::min(right.size(), r + 2); ++c)
-      if (!best || std::abs(right[c].time - l.time) < std::abs(best->time - l.time)) best = &right[c];
+      if (!best || std::abs(right[c].time - l.time) < std::abs(best->time - l.time))
+        best = &right[c];
     if (!best || std::abs(best->time - l.time) > maxLag) continue;
     if (std::abs(best->value - l.value) >= options.maxHeightDifference) continue;
     std::size_t a = std::min(l.index, best->index), b = std::max(l.index, best->index);

@@ -22,17 +22,17 @@ struct FootHeights {
 FootHeights computeFootHeights(const BodyModel& model, const SmplMotion& motion);
 
 struct JumpPeak {
-  double time = 0;        // sub-frame apex time (parabola through the mean foot height)
+  double time = 0;  // sub-frame apex time (parabola through the mean foot height)
   double leftTime = 0, rightTime = 0;  // sample times of each foot's peak
-  double height = 0;      // mean of the two feet's peak heights
-  double prominence = 0;  // the smaller of the two feet's prominences
+  double height = 0;                   // mean of the two feet's peak heights
+  double prominence = 0;               // the smaller of the two feet's prominences
 };
 
 struct JumpPeakOptions {
-  int maxFootLagFrames = 5;          // both feet peak within this many frames
-  double maxHeightDifference = 0.05; // metres between the two feet's peaks
-  double minProminence = 0.2;        // metres, for each foot
-  double refineHalfWindow = 0.12;    // seconds of samples in the apex parabola
+  int maxFootLagFrames = 5;           // both feet peak within this many frames
+  double maxHeightDifference = 0.05;  // metres between the two feet's peaks
+  double minProminence = 0.2;         // metres, for each foot
+  double refineHalfWindow = 0.12;     // seconds of samples in the apex parabola
 };
 
 // Jumps in time order. Throws InvalidArgument when the arrays differ in length.

@@ -10,7 +10,8 @@
 
 namespace s4d::sync {
 
-std::vector<SignalPeak> findPeaks(const std::vector<double>& times, const std::vector<double>& values,
+std::vector<SignalPeak> findPeaks(const std::vector<double>& times,
+                                  const std::vector<double>& values,
                                   const PeakFindOptions& options) {
   if (times.size() != values.size())
     throw InvalidArgument("findPeaks: " + std::to_string(times.size()) + " times but " +
@@ -19,7 +20,8 @@ std::vector<SignalPeak> findPeaks(const std::vector<double>& times, const std::v
   std::vector<std::size_t> idx;
   idx.reserve(values.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(times[i])) throw InvalidArgument("findPeaks: time " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(times[i]))
+      throw InvalidArgument("findPeaks: time " + std::to_string(i) + " is not finite");
     if (i > 0 && !(times[i] > times[i - 1]))
       throw InvalidArgument("findPeaks: times do not increase at sample " + std::to_string(i));
     if (std::isfinite(values[i])) idx.push_back(i);

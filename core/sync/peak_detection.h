@@ -25,7 +25,8 @@ struct PeakFindOptions {
 // order with prominence >= options.minProminence; `time` is the sample time (see
 // refinePeakTime for sub-sample times). Throws InvalidArgument on length mismatch or
 // times that do not increase.
-std::vector<SignalPeak> findPeaks(const std::vector<double>& times, const std::vector<double>& values,
+std::vector<SignalPeak> findPeaks(const std::vector<double>& times,
+                                  const std::vector<double>& values,
                                   const PeakFindOptions& options = {});
 
 struct PeakRefineOptions {

@@ -12,16 +12,16 @@
 namespace s4d::sync {
 
 struct PeakMatchOptions {
-  double tolerance = 0.12;  // seconds between a shifted stream peak and its master peak
+  double tolerance = 0.06;  // seconds between a shifted stream peak and its master peak
   // Search shifts only within [minShift, maxShift] (master - stream, seconds); the default
   // allows any.
   double minShift = -1e300, maxShift = 1e300;
 };
 
 struct PeakMatch {
-  std::vector<PeakPair> pairs;                          // in time order
+  std::vector<PeakPair> pairs;                               // in time order
   std::vector<std::pair<std::size_t, std::size_t>> indices;  // (stream, master) peak indices
-  double shift = 0;        // mean master - stream of the pairs
+  double shift = 0;                                          // mean master - stream of the pairs
   bool ambiguous = false;  // another alignment matched as many peaks
   std::string message;     // why nothing matched, or what is ambiguous
 };

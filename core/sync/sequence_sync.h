@@ -28,11 +28,11 @@ struct SequenceSyncOptions {
 };
 
 struct StreamSync {
-  std::string stream;                 // "video" or "imu"
-  std::vector<double> peaks;          // on the stream's clock
-  std::vector<double> peakScores;     // per peak (1 for given or IMU peaks)
-  PeakMatch match;                    // against the LiDAR peaks
-  std::optional<ClockFit> fit;        // empty when nothing matched (see message)
+  std::string stream;              // "video" or "imu"
+  std::vector<double> peaks;       // on the stream's clock
+  std::vector<double> peakScores;  // per peak (1 for given or IMU peaks)
+  PeakMatch match;                 // against the LiDAR peaks
+  std::optional<ClockFit> fit;     // empty when nothing matched (see message)
   std::string message;
 };
 

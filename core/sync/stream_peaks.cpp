@@ -49,9 +49,9 @@ double iou(const Box2d& a, const Box2d& b) {
 }
 }  // namespace
 
-std::vector<PeakCandidate> lidarJumpCandidates(const std::vector<double>& times,
-                                               const std::vector<std::vector<Eigen::Vector3f>>& points,
-                                               const LidarPeakOptions& options) {
+std::vector<PeakCandidate> lidarJumpCandidates(
+    const std::vector<double>& times, const std::vector<std::vector<Eigen::Vector3f>>& points,
+    const LidarPeakOptions& options) {
   if (times.size() != points.size())
     throw InvalidArgument("lidarJumpCandidates: " + std::to_string(times.size()) + " times but " +
                           std::to_string(points.size()) + " point sets");

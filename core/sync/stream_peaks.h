@@ -21,18 +21,18 @@ struct PeakCandidate {
 };
 
 struct LidarPeakOptions {
-  double minProminence = 0.15;  // metres
+  double minProminence = 0.22;  // metres
   int minPoints = 3;            // fewer performer points: the frame is a gap
   double halfWindow = 0.16;     // seconds of frames in the apex fit
   double gravity = 9.81;
 };
 // `times[i]` is LiDAR frame i's time; `points[i]` the performer's points in it (may be empty).
-std::vector<PeakCandidate> lidarJumpCandidates(const std::vector<double>& times,
-                                               const std::vector<std::vector<Eigen::Vector3f>>& points,
-                                               const LidarPeakOptions& options = {});
+std::vector<PeakCandidate> lidarJumpCandidates(
+    const std::vector<double>& times, const std::vector<std::vector<Eigen::Vector3f>>& points,
+    const LidarPeakOptions& options = {});
 
 struct VideoPeakOptions {
-  double minProminence = 0.08;  // body heights (a 0.3 m jump of a 1.75 m person is 0.17)
+  double minProminence = 0.12;  // body heights (a 0.3 m jump of a 1.75 m person is 0.17)
   double halfWindow = 0.2;      // seconds
   double bodyHeight = 1.75;     // metres assumed for the known curvature g / bodyHeight
   int imageHeight = 0;          // > 0: boxes reaching the bottom row use their top instead

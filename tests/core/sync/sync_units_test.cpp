@@ -15,7 +15,9 @@ namespace s4d::sync {
 namespace {
 
 // A ballistic hop of height h with apex at ta, sampled at `rate`.
-double hop(double t, double ta, double h) { return std::max(0.0, h - 4.905 * (t - ta) * (t - ta)); }
+double hop(double t, double ta, double h) {
+  return std::max(0.0, h - 4.905 * (t - ta) * (t - ta));
+}
 
 TEST(PeakDetection, ProminenceAndSubSampleApex) {
   std::vector<double> t, v;
