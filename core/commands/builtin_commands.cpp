@@ -10,6 +10,7 @@ void registerBuiltinCommands() {
   done = true;
   // One line per command file; keep them in the order `help` lists them.
   registerInfoCommand();
+  registerSyncCommand();
   registerSynthCommand();
   registerCalibrateIntrinsicsCommand();
   registerPnpCommand();

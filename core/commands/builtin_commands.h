@@ -4,6 +4,7 @@
 namespace s4d::cli {
 
 void registerInfoCommand();
+void registerSyncCommand();
 void registerSynthCommand();
 void registerCalibrateIntrinsicsCommand();
 void registerPnpCommand();
