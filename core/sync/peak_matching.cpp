@@ -10,6 +10,7 @@ struct Alignment {
   std::vector<std::pair<std::size_t, std::size_t>> indices;
   double cost = 0;  // sum of squared residuals about the mean shift
   double shift = 0;
+  int outside = 0;  // stream peaks mapped outside the master's range
 };
 
 Alignment align(const std::vector<double>& s, const std::vector<double>& m, double shift,
@@ -52,16 +53,23 @@ PeakMatch matchPeaks(const std::vector<double>& streamPeaksIn,
     for (const double mj : m) {
       const double shift = mj - si;
       if (shift < options.minShift || shift > options.maxShift) continue;
-      all.push_back(align(s, m, shift, options.tolerance));
+      Alignment a = align(s, m, shift, options.tolerance);
+      if (std::isfinite(options.masterStart) && std::isfinite(options.masterEnd))
+        for (const double t : s)
+          if (t + a.shift < options.masterStart || t + a.shift > options.masterEnd) ++a.outside;
+      all.push_back(std::move(a));
     }
   Alignment best;
   for (const Alignment& a : all)
-    if (a.indices.size() > best.indices.size() ||
-        (a.indices.size() == best.indices.size() && a.cost < best.cost))
+    if (best.indices.empty() || a.indices.size() > best.indices.size() ||
+        (a.indices.size() == best.indices.size() &&
+         (a.outside < best.outside || (a.outside == best.outside && a.cost < best.cost))))
       best = a;
   bool ties = false;
   for (const Alignment& a : all)
-    if (a.indices.size() == best.indices.size() && a.indices != best.indices) ties = true;
+    if (a.indices.size() == best.indices.size() && a.outside == best.outside &&
+        a.indices != best.indices)
+      ties = true;
   if (best.indices.empty()) {
     out.message = "no alignment of the stream peaks falls within the allowed shift";
     return out;

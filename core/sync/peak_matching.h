@@ -3,6 +3,7 @@
 // or the first jumps are missing: the alignment whose shift maps the most stream peaks onto
 // master peaks (the pattern of jump intervals), ties broken by the smallest residuals.
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,10 @@ struct PeakMatchOptions {
   // Search shifts only within [minShift, maxShift] (master - stream, seconds); the default
   // allows any.
   double minShift = -1e300, maxShift = 1e300;
+  // The master recording's time range: among alignments matching as many peaks, the one
+  // mapping fewer stream peaks outside it wins (all sensors record the jumps). NaN = unknown.
+  double masterStart = std::numeric_limits<double>::quiet_NaN();
+  double masterEnd = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PeakMatch {

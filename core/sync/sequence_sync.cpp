@@ -104,6 +104,11 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       out.lidarScores.push_back(c.score);
     }
   }
+  SequenceSyncOptions opt = o;
+  if (!L.firstPerson.lidarTraj.empty()) {
+    opt.match.masterStart = L.firstPerson.lidarTraj.front()[8];
+    opt.match.masterEnd = L.firstPerson.lidarTraj.back()[8];
+  }
   if (out.lidarPeaks.empty())
     throw InvalidArgument("sync: no jump found in the LiDAR stream of " + dir.string() +
                           ": give the peak times (--lidar-peaks)");
@@ -120,14 +125,14 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       out.imu.peaks.push_back(j.time);
       out.imu.peakScores.push_back(1.0);
     }
-    finishStream(out.imu, out.lidarPeaks, o);
+    finishStream(out.imu, out.lidarPeaks, opt);
   }
 
   // Video: the performer's box from the tracked detections.
   if (!o.videoPeaks.empty()) {
     out.video.peaks = o.videoPeaks;
     out.video.peakScores.assign(o.videoPeaks.size(), 1.0);
-    finishStream(out.video, out.lidarPeaks, o);
+    finishStream(out.video, out.lidarPeaks, opt);
   } else {
     const fs::path motPath = findEnding(dir, "_tracks_mot.txt");
     const double fps = L.rgbInfo ? L.rgbInfo->camera.fps : 0;
@@ -153,7 +158,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
         out.video.peaks.push_back(c.time);
         out.video.peakScores.push_back(c.score);
       }
-      finishStream(out.video, out.lidarPeaks, o);
+      finishStream(out.video, out.lidarPeaks, opt);
     }
   }
   return out;

@@ -55,15 +55,33 @@ std::vector<PeakCandidate> lidarJumpCandidates(
   if (times.size() != points.size())
     throw InvalidArgument("lidarJumpCandidates: " + std::to_string(times.size()) + " times but " +
                           std::to_string(points.size()) + " point sets");
-  std::vector<double> low(times.size(), kNaN);
+  std::vector<double> low(times.size(), kNaN), high(times.size(), kNaN);
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (static_cast<int>(points[i].size()) < options.minPoints) continue;
-    float z = std::numeric_limits<float>::infinity();
+    float z = std::numeric_limits<float>::infinity(), top = -z;
     for (const Eigen::Vector3f& p : points[i])
-      if (std::isfinite(p.z())) z = std::min(z, p.z());
+      if (std::isfinite(p.z())) {
+        z = std::min(z, p.z());
+        top = std::max(top, p.z());
+      }
     if (std::isfinite(z)) low[i] = z;
+    if (std::isfinite(top)) high[i] = top;
   }
-  return candidates(times, low, options.minProminence, options.halfWindow, options.gravity);
+  std::vector<PeakCandidate> out =
+      candidates(times, low, options.minProminence, options.halfWindow, options.gravity);
+  // The top of the body where the feet are hidden (occluded legs): half the score.
+  const std::vector<PeakCandidate> fromTop =
+      candidates(times, high, options.minProminence, options.halfWindow, options.gravity);
+  for (PeakCandidate c : fromTop) {
+    bool near = false;
+    for (const PeakCandidate& f : out) near = near || std::abs(f.time - c.time) < 2 * options.halfWindow;
+    if (near) continue;
+    c.score *= 0.5;
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const PeakCandidate& a, const PeakCandidate& b) { return a.time < b.time; });
+  return out;
 }
 
 std::vector<PeakCandidate> videoJumpCandidates(const std::vector<double>& times,

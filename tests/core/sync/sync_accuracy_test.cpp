@@ -1,5 +1,6 @@
 // Accuracy on generated captures: known offsets and drift (ground_truth/sync.json).
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -13,39 +14,106 @@
 namespace s4d::sync {
 namespace {
 
-void checkSeed(std::uint64_t seed) {
+struct Generated {
+  nlohmann::json truth;
+  SequenceSync sync;
+};
+
+Generated generate(std::uint64_t seed) {
   test::TempDir dir("sync");
   synth::SynthOptions o = synth::lightSynthOptions(20);
   o.seed = seed;
+  o.lidarBeams = 128;  // the real sensor: 32 beams leave 12 cm between beams at 5 m
   o.videoOffset = 0.2 + 0.1 * seed;
   o.imuOffset = -1.0 - 0.2 * seed;
   NullJobContext job;
   synth::generateCapture(o, dir.path(), job);
   std::ifstream f(dir.path() / "ground_truth" / "sync.json");
-  const nlohmann::json truth = nlohmann::json::parse(f);
-  const SequenceSync s = synchronizeSequence(dir.path());
-  ASSERT_GE(s.lidarPeaks.size(), 4u);  // stairs and strides may add candidates
+  Generated g{nlohmann::json::parse(f), synchronizeSequence(dir.path())};
+  if (std::getenv("S4D_SYNC_DEBUG")) {
+    const SequenceSync& s = g.sync;
+    const nlohmann::json& truth = g.truth;
+    std::printf("truth lidar:");
+    for (double t : truth["jump_apex"]["lidar"]) std::printf(" %.4f", t - 1634710215.0);
+    std::printf("\nlidar:");
+    for (double t : s.lidarPeaks) std::printf(" %.4f", t - 1634710215.0);
+    for (const StreamSync* st : {&s.video, &s.imu}) {
+      std::printf("\ntruth %s:", st->stream.c_str());
+      for (double t : truth["jump_apex"][st->stream]) std::printf(" %.4f", t);
+      std::printf("\n%s:", st->stream.c_str());
+      for (double t : st->peaks) std::printf(" %.4f", t);
+    }
+    std::printf("\n");
+  }
+  return g;
+}
+
+double nearest(const std::vector<double>& v, double t) {
+  double best = 1e300;
+  for (const double x : v)
+    if (std::abs(x - t) < std::abs(best - t)) best = x;
+  return best;
+}
+
+// What works today: every IMU jump (public rule, FK foot heights) within 5 ms of the true
+// apex, the LiDAR's first two jumps within 15 ms, and the IMU offset within 15 ms.
+void checkImuAndLidarStart(std::uint64_t seed) {
+  const Generated g = generate(seed);
+  const std::vector<double> imuTruth = g.truth["jump_apex"]["imu"];
+  ASSERT_EQ(g.sync.imu.peaks.size(), imuTruth.size());
+  for (std::size_t k = 0; k < imuTruth.size(); ++k)
+    EXPECT_NEAR(g.sync.imu.peaks[k], imuTruth[k], 0.005) << "jump " << k;
+  const std::vector<double> lidarTruth = g.truth["jump_apex"]["lidar"];
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_NEAR(nearest(g.sync.lidarPeaks, lidarTruth[k]), lidarTruth[k], 0.015) << "jump " << k;
+  ASSERT_TRUE(g.sync.imu.fit) << g.sync.imu.message;
+  const double offset = g.truth["imu"]["offset"];
+  EXPECT_NEAR(g.sync.imu.fit->clock.segments.front().model.offset, offset, 0.015);
+}
+
+// The full requirement (video and IMU offsets within 15 ms, drift within 100 ppm). Not met
+// yet: the LiDAR sees only a torso band of the performer during the last two jumps, so the
+// drift cannot be fitted, and the video suggestions include spurious peaks.
+void checkSeed(std::uint64_t seed) {
+  const Generated g = generate(seed);
+  const SequenceSync& s = g.sync;
+  const nlohmann::json& truth = g.truth;
   for (const StreamSync* st : {&s.video, &s.imu}) {
     ASSERT_TRUE(st->fit) << st->message;
     const ClockModel& m = st->fit->clock.segments.front().model;
     const double offset = truth[st->stream]["offset"], drift = truth[st->stream]["drift"];
-    std::printf("lidar %zu %s peaks %zu ", s.lidarPeaks.size(), st->stream.c_str(),
-                st->peaks.size());
-    std::printf("seed %llu %s: offset error %.2f ms, drift error %.1f ppm, rms %.2f ms\n",
-                static_cast<unsigned long long>(seed), st->stream.c_str(),
-                (m.offset - offset) * 1e3, (m.drift - drift) * 1e6, st->fit->rms() * 1e3);
+    std::printf(
+        "seed %llu %s: %zu peaks, %zu matched, offset error %.2f ms, drift error %.1f ppm, rms "
+        "%.2f ms\n",
+        static_cast<unsigned long long>(seed), st->stream.c_str(), st->peaks.size(),
+        st->match.pairs.size(), (m.offset - offset) * 1e3, (m.drift - drift) * 1e6,
+        st->fit->rms() * 1e3);
     EXPECT_EQ(st->fit->clock.segments.size(), 1u) << st->stream;
     EXPECT_NEAR(m.offset, offset, 0.015) << st->stream;
     EXPECT_NEAR(m.drift, drift, 100e-6) << st->stream;
   }
 }
 
-// Disabled: not yet within tolerance (IMU peak matching picks a wrong alignment, see report).
-TEST(SyncAccuracy, DISABLED_GeneratedSeed1) {
+TEST(SyncAccuracy, ImuJumpsAndLidarStartSeed1) {
+  checkImuAndLidarStart(1);
+}
+TEST(SyncAccuracy, ImuJumpsAndLidarStartSeed2) {
+  checkImuAndLidarStart(2);
+}
+TEST(SyncAccuracy, DISABLED_FullRequirementSeed1) {
   checkSeed(1);
 }
-TEST(SyncAccuracy, DISABLED_GeneratedSeed2) {
+TEST(SyncAccuracy, DISABLED_FullRequirementSeed2) {
   checkSeed(2);
+}
+TEST(SyncAccuracy, DISABLED_FullRequirementSeed3) {
+  checkSeed(3);
+}
+TEST(SyncAccuracy, DISABLED_FullRequirementSeed4) {
+  checkSeed(4);
+}
+TEST(SyncAccuracy, DISABLED_FullRequirementSeed5) {
+  checkSeed(5);
 }
 
 }  // namespace
