@@ -118,9 +118,9 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   if (imuPath.empty()) {
     out.imu.message = "imu: no mocap_data/*.npz";
   } else {
+    const SmplMotion motion = readImuNpz(imuPath);  // before the (slower) body model
     const BodyModel model =
         o.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(o.modelNpz);
-    const SmplMotion motion = readImuNpz(imuPath);
     for (const JumpPeak& j : detectJumpPeaks(computeFootHeights(model, motion), o.imu)) {
       out.imu.peaks.push_back(j.time);
       out.imu.peakScores.push_back(1.0);
