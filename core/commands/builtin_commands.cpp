@@ -12,8 +12,12 @@ void registerBuiltinCommands() {
   registerInfoCommand();
   registerSyncCommand();
   registerSynthCommand();
+  registerTrackCommand();
+  registerMotEvalCommand();
   registerCalibrateIntrinsicsCommand();
   registerPnpCommand();
+  registerApeCommand();
+  registerRpeCommand();
 }
 
 }  // namespace s4d::cli

@@ -6,7 +6,11 @@ namespace s4d::cli {
 void registerInfoCommand();
 void registerSyncCommand();
 void registerSynthCommand();
+void registerTrackCommand();
+void registerMotEvalCommand();
 void registerCalibrateIntrinsicsCommand();
 void registerPnpCommand();
+void registerApeCommand();
+void registerRpeCommand();
 
 }  // namespace s4d::cli
