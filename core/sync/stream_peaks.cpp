@@ -74,7 +74,8 @@ std::vector<PeakCandidate> lidarJumpCandidates(
       candidates(times, high, options.minProminence, options.halfWindow, options.gravity);
   for (PeakCandidate c : fromTop) {
     bool near = false;
-    for (const PeakCandidate& f : out) near = near || std::abs(f.time - c.time) < 2 * options.halfWindow;
+    for (const PeakCandidate& f : out)
+      near = near || std::abs(f.time - c.time) < 2 * options.halfWindow;
     if (near) continue;
     c.score *= 0.5;
     out.push_back(c);
