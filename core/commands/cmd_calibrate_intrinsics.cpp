@@ -103,8 +103,8 @@ int runCalibrateIntrinsics(CommandContext& ctx) {
   } else {
     const long long stride = args.getInt("stride", 1);
     if (stride < 1 || stride > 1000000) throw UsageError("--stride must be a positive integer");
-    result = calib::calibrateFromVideo(args.get("video"), static_cast<int>(stride), options,
-                                       ctx.job);
+    result =
+        calib::calibrateFromVideo(args.get("video"), static_cast<int>(stride), options, ctx.job);
   }
   if (args.has("json"))
     ctx.out << toJson(result).dump(2) << "\n";
