@@ -29,7 +29,7 @@ struct GroundPlaneOptions {
   double maxTiltDeg = 30.0;
   // Large maps are thinned to about this many points (uniform stride) before RANSAC; the
   // inliers are then collected over every point.
-  std::size_t maxRansacPoints = 200'000;
+  std::size_t maxRansacPoints = 50'000;
   void check() const;  // throws InvalidArgument
 };
 
