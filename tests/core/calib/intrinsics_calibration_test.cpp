@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/base/error.h"
@@ -224,6 +225,47 @@ TEST(IntrinsicsCalibration, ThinsToMaxViews) {
   for (const auto& v : c.views) skipped += v.status == ViewStatus::Skipped;
   EXPECT_EQ(skipped, 8);
   EXPECT_LE(c.usedViewCount(), 5);
+}
+
+}  // namespace
+}  // namespace s4d::calib
+
+namespace s4d::calib {
+namespace {
+
+TEST(IntrinsicsCalibration, AViewFromAnotherLensIsDroppedAsOutlier) {
+  // One view stretched 1.3x horizontally (a different aspect ratio than the others' lens): no
+  // single camera explains it, so its error stands out and it is dropped with the reason.
+  IntrinsicsCalibrator c(board9x6());
+  std::vector<cv::Mat> keep;
+  for (const char* n : {"left01", "left02", "left03", "left04", "left05", "left06", "left07",
+                        "left08", "left09", "left11", "left12", "left13", "left14"}) {
+    keep.push_back(
+        cv::imread((boardDir() / (std::string(n) + ".jpg")).string(), cv::IMREAD_GRAYSCALE));
+    c.addGrayView(n, 640, 480, keep.back().data, keep.back().step[0]);
+  }
+  // The first sample view whose board stays whole after stretching and cropping.
+  cv::Mat stretched;
+  for (const cv::Mat& src : keep) {
+    cv::Mat wide;
+    cv::resize(src, wide, cv::Size(), 1.3, 1.0, cv::INTER_CUBIC);
+    cv::Mat crop = wide(cv::Rect((wide.cols - 640) / 2, 0, 640, 480)).clone();
+    IntrinsicsCalibrator probe(board9x6());
+    if (!probe.addGrayView("probe", 640, 480, crop.data, crop.step[0]).corners.empty()) {
+      stretched = crop;
+      break;
+    }
+  }
+  ASSERT_FALSE(stretched.empty());
+  const ViewReport& odd = c.addGrayView("stretched", 640, 480, stretched.data, stretched.step[0]);
+  ASSERT_EQ(odd.corners.size(), 54u);
+  NullJobContext job;
+  const auto r = c.solve(job);
+  ASSERT_EQ(r.views.size(), 14u);
+  EXPECT_EQ(r.views.back().status, ViewStatus::OutlierError);
+  EXPECT_NE(r.views.back().reason.find("reprojection RMS"), std::string::npos);
+  EXPECT_LT(r.rmsErrorPx, 0.8);
+  EXPECT_GE(r.usedViewCount(), 11);
 }
 
 }  // namespace
