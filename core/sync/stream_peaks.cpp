@@ -5,12 +5,37 @@
 #include <limits>
 #include <map>
 
+#include <Eigen/Dense>
+
 #include "core/base/error.h"
 #include "core/sync/peak_detection.h"
 
 namespace s4d::sync {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Curvature (-2 x the quadratic coefficient) of a least-squares parabola through the finite
+// samples within halfWindow of `index`; NaN with fewer than four samples.
+double flightCurvature(const std::vector<double>& times, const std::vector<double>& signal,
+                       std::size_t index, double halfWindow) {
+  double s[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};
+  int n = 0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double x = times[i] - times[index];
+    if (std::abs(x) > halfWindow || !std::isfinite(signal[i])) continue;
+    double p = 1;
+    for (int k = 0; k < 5; ++k, p *= x) s[k] += p;
+    r[0] += signal[i];
+    r[1] += x * signal[i];
+    r[2] += x * x * signal[i];
+    ++n;
+  }
+  if (n < 4) return kNaN;
+  Eigen::Matrix3d A;
+  A << s[0], s[1], s[2], s[1], s[2], s[3], s[2], s[3], s[4];
+  const Eigen::Vector3d c = A.colPivHouseholderQr().solve(Eigen::Vector3d(r[0], r[1], r[2]));
+  return -2 * c(2);
+}
 
 std::vector<PeakCandidate> candidates(const std::vector<double>& times,
                                       const std::vector<double>& signal, double minProminence,
@@ -20,6 +45,9 @@ std::vector<PeakCandidate> candidates(const std::vector<double>& times,
   find.minSeparation = 2 * halfWindow;
   std::vector<PeakCandidate> out;
   for (const SignalPeak& p : findPeaks(times, signal, find)) {
+    // A flight is ballistic: strides, stairs and crouches curve differently.
+    const double k = flightCurvature(times, signal, p.index, halfWindow);
+    if (!(k > 0.4 * curvature && k < 2.5 * curvature)) continue;
     PeakRefineOptions refine;
     refine.halfWindow = halfWindow;
     refine.knownCurvature = curvature;
