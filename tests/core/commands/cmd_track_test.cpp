@@ -109,3 +109,26 @@ TEST(CmdMotEval, TudCampusJsonAndErrors) {
 
 }  // namespace
 }  // namespace s4d::cli
+
+namespace s4d::cli {
+namespace {
+
+// Measurement, not run by default (about a minute): the tracker alone on longer generated
+// sequences, three seeds. Run with --gtest_also_run_disabled_tests to print the figures.
+TEST(CmdTrack, DISABLED_MeasureOnLongerSequences) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    test::TempDir dir("cmdtrackm");
+    NullJobContext job;
+    synth::SynthOptions o = synth::lightSynthOptions(30);
+    o.seed = seed;
+    synth::generateCapture(o, dir / "seq", job);
+    std::string out, err;
+    ASSERT_EQ(run("track", {(dir / "seq").string(), "--json"}, out, err), kExitOk) << err;
+    const auto j = nlohmann::json::parse(out);
+    std::cout << "seed " << seed << ": " << j.dump() << "\n";
+    EXPECT_GT(j["truth"]["all"]["mota"].get<double>(), 0.6);
+  }
+}
+
+}  // namespace
+}  // namespace s4d::cli
