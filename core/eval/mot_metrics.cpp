@@ -39,9 +39,8 @@ void MotAccumulator::update(std::span<const int> oids, std::span<const int> hids
                             std::span<const double> dist) {
   const int no = int(oids.size()), nh = int(hids.size());
   if (dist.size() != std::size_t(no) * nh && !(dist.empty() && (no == 0 || nh == 0))) {
-    throw InvalidArgument("MotAccumulator: " + std::to_string(dist.size()) +
-                          " distances for " + std::to_string(no) + " objects x " +
-                          std::to_string(nh) + " hypotheses");
+    throw InvalidArgument("MotAccumulator: " + std::to_string(dist.size()) + " distances for " +
+                          std::to_string(no) + " objects x " + std::to_string(nh) + " hypotheses");
   }
   requireUnique(oids, "object");
   requireUnique(hids, "hypothesis");
@@ -79,7 +78,8 @@ void MotAccumulator::update(std::span<const int> oids, std::span<const int> hids
   for (int i = 0; i < no; ++i) {
     if (hypOfObject_[i] >= 0) continue;
     for (int j = 0; j < nh; ++j) {
-      if (objectOfHyp_[j] < 0 && std::isfinite(d(i, j))) scratch_[std::size_t(i) * nh + j] = d(i, j);
+      if (objectOfHyp_[j] < 0 && std::isfinite(d(i, j)))
+        scratch_[std::size_t(i) * nh + j] = d(i, j);
     }
   }
   const std::vector<int> assigned = track::solveAssignment(scratch_, no, nh);
@@ -158,9 +158,8 @@ MotMetrics MotAccumulator::metrics() const {
   m.idfp = m.numPredictions - m.idtp;
 
   const int det = m.detections();
-  m.mota = m.numObjects > 0
-               ? 1.0 - double(m.misses + m.switches + m.falsePositives) / m.numObjects
-               : std::numeric_limits<double>::quiet_NaN();
+  m.mota = m.numObjects > 0 ? 1.0 - double(m.misses + m.switches + m.falsePositives) / m.numObjects
+                            : std::numeric_limits<double>::quiet_NaN();
   m.motp = ratio(distanceSum_, det);
   m.recall = ratio(det, m.numObjects);
   m.precision = ratio(det, det + m.falsePositives);
@@ -216,7 +215,8 @@ void requireUniquePerFrame(const std::vector<Detection>& dets, const std::filesy
   for (const Detection& d : dets) {
     if (!seen.insert(pairKey(d.frame, d.trackId)).second) {
       throw FormatError(path.string(), "id " + std::to_string(d.trackId) +
-                                           " appears twice on frame " + std::to_string(d.frame + 1));
+                                           " appears twice on frame " +
+                                           std::to_string(d.frame + 1));
     }
   }
 }

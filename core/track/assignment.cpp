@@ -11,9 +11,8 @@ namespace s4d::track {
 const std::vector<int>& AssignmentSolver::solve(const std::vector<double>& costs, int rows,
                                                 int cols) {
   if (rows < 0 || cols < 0 || costs.size() != static_cast<std::size_t>(rows) * cols) {
-    throw InvalidArgument("solveAssignment: " + std::to_string(costs.size()) +
-                          " costs for a " + std::to_string(rows) + " x " + std::to_string(cols) +
-                          " matrix");
+    throw InvalidArgument("solveAssignment: " + std::to_string(costs.size()) + " costs for a " +
+                          std::to_string(rows) + " x " + std::to_string(cols) + " matrix");
   }
   result_.assign(rows, -1);
   if (rows == 0 || cols == 0) return result_;
@@ -40,8 +39,8 @@ const std::vector<int>& AssignmentSolver::solve(const std::vector<double>& costs
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const double x = costs[static_cast<std::size_t>(r) * cols + c];
-      const std::size_t at = transposed ? static_cast<std::size_t>(c) * m + r
-                                        : static_cast<std::size_t>(r) * m + c;
+      const std::size_t at =
+          transposed ? static_cast<std::size_t>(c) * m + r : static_cast<std::size_t>(r) * m + c;
       square_[at] = std::isfinite(x) ? x : large;
     }
   }

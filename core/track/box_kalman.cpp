@@ -65,9 +65,9 @@ void BoxKalman::predict() {
   for (int k = 0; k < 3; ++k) p_.row(k) += p_.row(k + 4);
   for (int k = 0; k < 3; ++k) p_.col(k) += p_.col(k + 4);
   const double h = height(), s = std::max(x_(2), 1e-12);
-  const double q[7] = {options_.processPositionStd * h,  options_.processPositionStd * h,
-                       options_.processAreaStd * s,       options_.processAspectStd,
-                       options_.processVelocityStd * h,  options_.processVelocityStd * h,
+  const double q[7] = {options_.processPositionStd * h,    options_.processPositionStd * h,
+                       options_.processAreaStd * s,        options_.processAspectStd,
+                       options_.processVelocityStd * h,    options_.processVelocityStd * h,
                        options_.processAreaVelocityStd * s};
   for (int k = 0; k < 7; ++k) p_(k, k) += q[k] * q[k];
 }
@@ -90,6 +90,8 @@ void BoxKalman::update(const Box2d& box) {
   p_ = 0.5 * (p_ + p_.transpose()).eval();
 }
 
-Box2d BoxKalman::box() const { return measurementToBox(x_(0), x_(1), x_(2), x_(3)); }
+Box2d BoxKalman::box() const {
+  return measurementToBox(x_(0), x_(1), x_(2), x_(3));
+}
 
 }  // namespace s4d::track

@@ -11,15 +11,15 @@ namespace s4d::track {
 
 struct BoxKalmanOptions {
   // Standard deviations as fractions of the box height (positions) or of the area (s).
-  double measurementPositionStd = 0.05;  // detector jitter of the centre, x height
-  double measurementAreaStd = 0.10;      // x area
-  double measurementAspectStd = 0.05;    // absolute, on w/h
-  double processPositionStd = 0.02;      // x height, per frame
-  double processVelocityStd = 0.01;      // x height, per frame^2
-  double processAreaStd = 0.02;          // x area, per frame
-  double processAreaVelocityStd = 0.005; // x area, per frame^2
-  double processAspectStd = 0.01;        // absolute, per frame
-  double initialVelocityStd = 0.2;       // x height per frame: unknown motion at birth
+  double measurementPositionStd = 0.05;   // detector jitter of the centre, x height
+  double measurementAreaStd = 0.10;       // x area
+  double measurementAspectStd = 0.05;     // absolute, on w/h
+  double processPositionStd = 0.02;       // x height, per frame
+  double processVelocityStd = 0.01;       // x height, per frame^2
+  double processAreaStd = 0.02;           // x area, per frame
+  double processAreaVelocityStd = 0.005;  // x area, per frame^2
+  double processAspectStd = 0.01;         // absolute, per frame
+  double initialVelocityStd = 0.2;        // x height per frame: unknown motion at birth
   void check() const;  // throws InvalidArgument for non-positive or non-finite values
 };
 

@@ -5,9 +5,9 @@
 
 namespace s4d::track {
 
-const double kCocoKeypointSigmas[kCocoJointCount] = {
-    0.026, 0.025, 0.025, 0.035, 0.035, 0.079, 0.079, 0.072, 0.072,
-    0.062, 0.062, 0.107, 0.107, 0.087, 0.087, 0.089, 0.089};
+const double kCocoKeypointSigmas[kCocoJointCount] = {0.026, 0.025, 0.025, 0.035, 0.035, 0.079,
+                                                     0.079, 0.072, 0.072, 0.062, 0.062, 0.107,
+                                                     0.107, 0.087, 0.087, 0.089, 0.089};
 
 double boxIou(const Box2d& a, const Box2d& b) {
   const double areaA = a.area(), areaB = b.area();
@@ -19,8 +19,8 @@ double boxIou(const Box2d& a, const Box2d& b) {
   return inter / (areaA + areaB - inter);
 }
 
-double keypointSimilarity(const CocoSkeleton& a, const CocoSkeleton& b, double area,
-                          double shiftX, double shiftY, const OksOptions& options) {
+double keypointSimilarity(const CocoSkeleton& a, const CocoSkeleton& b, double area, double shiftX,
+                          double shiftY, const OksOptions& options) {
   if (!(area > 0)) return -1.0;
   double sum = 0;
   int used = 0;

@@ -28,8 +28,12 @@ struct TrackEnds {
   double vx = 0, vy = 0;  // pixels per frame at the end
 };
 
-double cx(const Detection& d) { return 0.5 * (d.box.x1 + d.box.x2); }
-double cy(const Detection& d) { return 0.5 * (d.box.y1 + d.box.y2); }
+double cx(const Detection& d) {
+  return 0.5 * (d.box.x1 + d.box.x2);
+}
+double cy(const Detection& d) {
+  return 0.5 * (d.box.y1 + d.box.y2);
+}
 
 }  // namespace
 
@@ -40,8 +44,8 @@ std::vector<JoinHint> suggestJoins(const std::vector<Detection>& tracks,
   for (const auto& [id, idx] : boxesByTrack(tracks)) {
     const Detection& first = tracks[idx.front()];
     const Detection& last = tracks[idx.back()];
-    TrackEnds e{id,        first.frame, last.frame,         cx(first), cy(first),
-                first.box.height(), cx(last), cy(last), last.box.height()};
+    TrackEnds e{id,       first.frame, last.frame,       cx(first), cy(first), first.box.height(),
+                cx(last), cy(last),    last.box.height()};
     // Least-squares slope of the centre over the last boxes.
     const std::size_t n = std::min<std::size_t>(idx.size(), options.velocityFrames);
     if (n >= 2) {

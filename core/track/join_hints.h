@@ -22,10 +22,10 @@ struct JoinHintOptions {
 
 struct JoinHint {
   int endingId = -1, startingId = -1;
-  int gap = 0;                 // frames from the last box of one to the first of the other
-  double positionError = 0;    // extrapolated vs actual centre, in box heights
-  double sizeRatio = 0;        // smaller / larger box height, 1 = same size
-  double score = 0;            // product of the three factors, in (0, 1]
+  int gap = 0;               // frames from the last box of one to the first of the other
+  double positionError = 0;  // extrapolated vs actual centre, in box heights
+  double sizeRatio = 0;      // smaller / larger box height, 1 = same size
+  double score = 0;          // product of the three factors, in (0, 1]
 };
 
 std::vector<JoinHint> suggestJoins(const std::vector<Detection>& tracks,

@@ -39,13 +39,13 @@ std::string describeFrames(const std::vector<int>& frames) {
 
 }  // namespace
 
-TrackEditResult reassignTrackId(const std::vector<Detection>& tracks, int id, int newId,
-                                int frame, ReassignScope scope) {
+TrackEditResult reassignTrackId(const std::vector<Detection>& tracks, int id, int newId, int frame,
+                                ReassignScope scope) {
   if (newId < 0) return refuse(tracks, "the new ID must not be negative");
   if (newId == id) return refuse(tracks, "the track already has ID " + std::to_string(id));
   auto inScope = [&](const Detection& d) {
-    return d.trackId == id && (scope == ReassignScope::kOneFrame ? d.frame == frame
-                                                                  : d.frame >= frame);
+    return d.trackId == id &&
+           (scope == ReassignScope::kOneFrame ? d.frame == frame : d.frame >= frame);
   };
   const std::set<int> taken = framesOf(tracks, newId);
   std::vector<int> clashes;
@@ -64,8 +64,9 @@ TrackEditResult reassignTrackId(const std::vector<Detection>& tracks, int id, in
     return refuse(tracks, "track " + std::to_string(newId) + " already has a box on frames " +
                               describeFrames(clashes));
   }
-  TrackEditResult r{true, std::to_string(moved) + " boxes of track " + std::to_string(id) +
-                              " now belong to track " + std::to_string(newId),
+  TrackEditResult r{true,
+                    std::to_string(moved) + " boxes of track " + std::to_string(id) +
+                        " now belong to track " + std::to_string(newId),
                     tracks};
   for (Detection& d : r.tracks) {
     if (inScope(d)) d.trackId = newId;
@@ -77,8 +78,8 @@ TrackEditResult mergeTracks(const std::vector<Detection>& tracks, int keepId, in
   if (keepId == otherId) return refuse(tracks, "a track cannot be merged with itself");
   const std::set<int> keep = framesOf(tracks, keepId), other = framesOf(tracks, otherId);
   if (keep.empty() || other.empty()) {
-    return refuse(tracks, "track " + std::to_string(keep.empty() ? keepId : otherId) +
-                              " has no boxes");
+    return refuse(tracks,
+                  "track " + std::to_string(keep.empty() ? keepId : otherId) + " has no boxes");
   }
   std::vector<int> both;
   std::set_intersection(keep.begin(), keep.end(), other.begin(), other.end(),
@@ -88,9 +89,9 @@ TrackEditResult mergeTracks(const std::vector<Detection>& tracks, int keepId, in
                               " overlap in time: both have a box on frames " +
                               describeFrames(both) + " (split one of them first)");
   }
-  TrackEditResult r{true, "track " + std::to_string(otherId) + " (" +
-                              std::to_string(other.size()) + " boxes) merged into track " +
-                              std::to_string(keepId),
+  TrackEditResult r{true,
+                    "track " + std::to_string(otherId) + " (" + std::to_string(other.size()) +
+                        " boxes) merged into track " + std::to_string(keepId),
                     tracks};
   for (Detection& d : r.tracks) {
     if (d.trackId == otherId) d.trackId = keepId;
@@ -113,9 +114,10 @@ TrackEditResult splitTrack(const std::vector<Detection>& tracks, int id, int fra
                               (before == 0 ? "before" : "on or after") + " frame " +
                               std::to_string(frame) + ": nothing to split");
   }
-  TrackEditResult r{true, "track " + std::to_string(id) + " split at frame " +
-                              std::to_string(frame) + ": " + std::to_string(after) +
-                              " boxes now belong to track " + std::to_string(newId),
+  TrackEditResult r{true,
+                    "track " + std::to_string(id) + " split at frame " + std::to_string(frame) +
+                        ": " + std::to_string(after) + " boxes now belong to track " +
+                        std::to_string(newId),
                     tracks};
   for (Detection& d : r.tracks) {
     if (d.trackId == id && d.frame >= frame) d.trackId = newId;

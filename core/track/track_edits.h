@@ -20,16 +20,15 @@ enum class ReassignScope { kOneFrame, kFromFrameOn };
 
 // Gives track `id`'s box on `frame` (kOneFrame) or on every frame >= `frame` the ID `newId`.
 // Refused when newId already has a box on one of those frames, or nothing would change.
-TrackEditResult reassignTrackId(const std::vector<Detection>& tracks, int id, int newId,
-                                int frame, ReassignScope scope);
+TrackEditResult reassignTrackId(const std::vector<Detection>& tracks, int id, int newId, int frame,
+                                ReassignScope scope);
 
 // Moves every box of `otherId` into `keepId`. Refused when both have a box on one frame.
 TrackEditResult mergeTracks(const std::vector<Detection>& tracks, int keepId, int otherId);
 
 // Boxes of `id` on frames >= `frame` become track `newId` (-1: the next free ID). Refused
 // when that leaves one side empty or newId is in use.
-TrackEditResult splitTrack(const std::vector<Detection>& tracks, int id, int frame,
-                           int newId = -1);
+TrackEditResult splitTrack(const std::vector<Detection>& tracks, int id, int frame, int newId = -1);
 
 // Removes the boxes of `id` on frames firstFrame..lastFrame (the whole track by default).
 TrackEditResult deleteTrack(const std::vector<Detection>& tracks, int id,

@@ -10,7 +10,8 @@
 namespace s4d::track {
 
 void TrackReviewOptions::check() const {
-  if (!(fps > 0) || !std::isfinite(fps)) throw InvalidArgument("TrackReviewOptions: fps must be > 0");
+  if (!(fps > 0) || !std::isfinite(fps))
+    throw InvalidArgument("TrackReviewOptions: fps must be > 0");
   if (!(maxSpeedHeightsPerSecond > 0)) {
     throw InvalidArgument("TrackReviewOptions: maxSpeedHeightsPerSecond must be > 0");
   }
@@ -51,9 +52,10 @@ std::vector<TrackReviewItem> reviewTracks(const std::vector<Detection>& tracks,
       k = end;
     }
   }
-  std::stable_sort(items.begin(), items.end(), [](const TrackReviewItem& a, const TrackReviewItem& b) {
-    return a.frame != b.frame ? a.frame < b.frame : a.trackId < b.trackId;
-  });
+  std::stable_sort(items.begin(), items.end(),
+                   [](const TrackReviewItem& a, const TrackReviewItem& b) {
+                     return a.frame != b.frame ? a.frame < b.frame : a.trackId < b.trackId;
+                   });
   return items;
 }
 

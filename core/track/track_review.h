@@ -22,8 +22,8 @@ enum class TrackIssue { kDuplicateId, kJump };
 struct TrackReviewItem {
   TrackIssue issue = TrackIssue::kDuplicateId;
   int trackId = -1;
-  int frame = 0;      // the frame of the duplicate, or the frame landed on by the jump
-  double value = 0;   // boxes with that ID on the frame, or the speed in heights per second
+  int frame = 0;     // the frame of the duplicate, or the frame landed on by the jump
+  double value = 0;  // boxes with that ID on the frame, or the speed in heights per second
   std::string message;
 };
 

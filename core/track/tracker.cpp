@@ -50,8 +50,8 @@ struct LiveTrack {
 
 bool valid(const Detection& d) {
   const Box2d& b = d.box;
-  return std::isfinite(b.x1) && std::isfinite(b.y1) && std::isfinite(b.x2) &&
-         std::isfinite(b.y2) && b.area() > 0;
+  return std::isfinite(b.x1) && std::isfinite(b.y1) && std::isfinite(b.x2) && std::isfinite(b.y2) &&
+         b.area() > 0;
 }
 
 class Tracker {
@@ -126,9 +126,9 @@ class Tracker {
       const double cx = 0.5 * (t.predicted.x1 + t.predicted.x2);
       const double cy = 0.5 * (t.predicted.y1 + t.predicted.y2);
       for (int c = 0; c < cols; ++c) {
-        const double sim = associationSimilarity(
-            t.predicted, input_[dets[colsDet_[c]]], t.hasSkeleton ? &t.skeleton : nullptr,
-            cx - t.skeletonCx, cy - t.skeletonCy, options_);
+        const double sim = associationSimilarity(t.predicted, input_[dets[colsDet_[c]]],
+                                                 t.hasSkeleton ? &t.skeleton : nullptr,
+                                                 cx - t.skeletonCx, cy - t.skeletonCy, options_);
         costs_[std::size_t(r) * cols + c] =
             sim >= options_.minSimilarity && sim > 0 ? 1.0 - sim : kForbidden;
       }
@@ -195,9 +195,8 @@ TrackerResult trackDetections(std::span<const Detection> detections, const Track
   for (std::size_t i = 0; i < detections.size(); ++i) {
     if (valid(detections[i]) && detections[i].score >= options.minScore) order.push_back(int(i));
   }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return detections[a].frame < detections[b].frame;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return detections[a].frame < detections[b].frame; });
 
   Tracker tracker(detections, options);
   std::size_t begin = 0;

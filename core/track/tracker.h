@@ -22,9 +22,9 @@ struct TrackerOptions {
   // track's last skeleton and the detection's both have enough joints; 0 = boxes only.
   double keypointWeight = 0.5;
   OksOptions oks;
-  int minHits = 3;          // consecutive matched frames before a track gets an ID
-  int maxMisses = 30;       // frames without a match before a confirmed track ends
-  double minScore = 0.0;    // detections scored below are left untracked
+  int minHits = 3;        // consecutive matched frames before a track gets an ID
+  int maxMisses = 30;     // frames without a match before a confirmed track ends
+  double minScore = 0.0;  // detections scored below are left untracked
   // Confirmed tracks are associated first, so a fresh tentative track cannot steal their
   // detections.
   bool confirmedFirst = true;

@@ -18,12 +18,12 @@ const double kNo = std::numeric_limits<double>::quiet_NaN();
 
 TEST(MotAccumulator, MatchesMissesSwitchesByHand) {
   MotAccumulator acc;
-  acc.update({}, std::vector<int>{1, 2}, {});               // all false positives
-  acc.update(std::vector<int>{1, 2}, {}, {});               // all misses
+  acc.update({}, std::vector<int>{1, 2}, {});  // all false positives
+  acc.update(std::vector<int>{1, 2}, {}, {});  // all misses
   acc.update(std::vector<int>{1, 2}, std::vector<int>{1, 2},
-             std::vector<double>{1, 0.5, 0.3, 1});         // o1-h2, o2-h1 (0.8)
+             std::vector<double>{1, 0.5, 0.3, 1});  // o1-h2, o2-h1 (0.8)
   acc.update(std::vector<int>{1, 2}, std::vector<int>{1, 2},
-             std::vector<double>{0.2, kNo, kNo, 0.1});     // both switch
+             std::vector<double>{0.2, kNo, kNo, 0.1});  // both switch
   // Cheaper pairs exist, but the previous matches are kept.
   acc.update(std::vector<int>{1, 2}, std::vector<int>{1, 2}, std::vector<double>{5, 1, 1, 5});
   acc.update({}, {}, {});
@@ -151,10 +151,10 @@ struct TudExpected {
 TEST(MotEval, TudSequencesMatchPyMotmetrics) {
   // py-motmetrics' test_motchallenge_files (iou, distth 0.5).
   const TudExpected cases[] = {
-      {"TUD-Campus", 0.557659, 0.729730, 0.451253, 0.582173, 0.941441, 8, 1, 6, 1, 13, 150, 7,
-       7, 0.526462, 0.277201},
-      {"TUD-Stadtmitte", 0.644619, 0.819760, 0.531142, 0.608997, 0.939920, 10, 5, 4, 1, 45, 452,
-       7, 6, 0.564014, 0.345904},
+      {"TUD-Campus", 0.557659, 0.729730, 0.451253, 0.582173, 0.941441, 8, 1, 6, 1, 13, 150, 7, 7,
+       0.526462, 0.277201},
+      {"TUD-Stadtmitte", 0.644619, 0.819760, 0.531142, 0.608997, 0.939920, 10, 5, 4, 1, 45, 452, 7,
+       6, 0.564014, 0.345904},
   };
   for (const TudExpected& e : cases) {
     SCOPED_TRACE(e.name);

@@ -81,7 +81,7 @@ TEST(TrackEdits, SplitDeleteInterpolate) {
   ASSERT_TRUE(split.applied);
   EXPECT_EQ(count(split.tracks, 1), 6);
   EXPECT_EQ(count(split.tracks, 4), 4);
-  EXPECT_FALSE(splitTrack(t, 1, 0).applied);   // nothing before frame 0
+  EXPECT_FALSE(splitTrack(t, 1, 0).applied);     // nothing before frame 0
   EXPECT_FALSE(splitTrack(t, 1, 6, 2).applied);  // ID 2 in use
 
   const auto range = deleteTrack(t, 2, 7, 8);
@@ -139,7 +139,7 @@ TEST(JoinHints, RankExtrapolatedContinuationFirst) {
 TEST(TrackReview, DuplicatesAndJumps) {
   std::vector<Detection> t;
   for (int f = 0; f < 10; ++f) t.push_back(box(f, 1, 100 + 5.0 * f));
-  t.push_back(box(3, 1, 900));         // a second box of track 1 on frame 3
+  t.push_back(box(3, 1, 900));                   // a second box of track 1 on frame 3
   t.push_back(box(10, 1, 100 + 5.0 * 9 + 400));  // 400 px in one frame: 2 heights x 30 fps
   const auto items = reviewTracks(t);
   ASSERT_EQ(items.size(), 2u);

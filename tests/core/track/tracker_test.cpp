@@ -42,8 +42,8 @@ TEST(BoxSimilarity, OksClosedForm) {
   b[11].x += 5;
   OksOptions one;
   one.minJoints = 1;
-  EXPECT_NEAR(keypointSimilarity(a, b, 400, 0, 0, one),
-              std::exp(-25.0 / (2 * 400 * 0.214 * 0.214)), 1e-12);
+  EXPECT_NEAR(keypointSimilarity(a, b, 400, 0, 0, one), std::exp(-25.0 / (2 * 400 * 0.214 * 0.214)),
+              1e-12);
   EXPECT_EQ(keypointSimilarity(a, b, 400), -1.0);  // 1 joint < default minJoints
   // The shift moves a onto b.
   EXPECT_NEAR(keypointSimilarity(a, b, 400, 5, 0, one), 1.0, 1e-12);
@@ -77,7 +77,8 @@ TEST(Tracker, TwoWalkersCrossingKeepTheirIds) {
   EXPECT_EQ(r.untrackedCount, 0);
   // Every detection of A has one ID, every one of B another.
   std::set<int> idsA, idsB;
-  for (std::size_t i = 0; i < dets.size(); ++i) (i % 2 ? idsB : idsA).insert(r.detections[i].trackId);
+  for (std::size_t i = 0; i < dets.size(); ++i)
+    (i % 2 ? idsB : idsA).insert(r.detections[i].trackId);
   EXPECT_EQ(idsA.size(), 1u);
   EXPECT_EQ(idsB.size(), 1u);
   EXPECT_NE(*idsA.begin(), *idsB.begin());
@@ -130,7 +131,8 @@ TEST(Tracker, KeypointsSeparateOverlappingBoxes) {
   auto person = [](int frame, double cx) {
     Detection d = det(frame, 510, 500, 100, 200);
     d.hasKeypoints = true;
-    for (int j = 0; j < kCocoJointCount; ++j) d.keypoints[j] = {cx - 30 + 4.0 * j, 420.0 + 9 * j, 2};
+    for (int j = 0; j < kCocoJointCount; ++j)
+      d.keypoints[j] = {cx - 30 + 4.0 * j, 420.0 + 9 * j, 2};
     return d;
   };
   std::vector<Detection> dets;
