@@ -57,17 +57,18 @@ int runMotEval(CommandContext& ctx) {
   ctx.out << "IDF1 " << m.idf1 << "  IDP " << m.idp << "  IDR " << m.idr << "  Rcll " << m.recall
           << "  Prcn " << m.precision << "\n"
           << "GT " << m.numUniqueObjects << "  MT " << m.mostlyTracked << "  PT "
-          << m.partiallyTracked << "  ML " << m.mostlyLost << "  FP " << m.falsePositives
-          << "  FN " << m.misses << "  IDs " << m.switches << "  FM " << m.fragmentations << "\n"
-          << "MOTA " << m.mota << "  MOTP " << m.motp << "  (" << m.frames << " frames, IoU >= "
-          << options.iouThreshold << ")\n";
+          << m.partiallyTracked << "  ML " << m.mostlyLost << "  FP " << m.falsePositives << "  FN "
+          << m.misses << "  IDs " << m.switches << "  FM " << m.fragmentations << "\n"
+          << "MOTA " << m.mota << "  MOTP " << m.motp << "  (" << m.frames
+          << " frames, IoU >= " << options.iouThreshold << ")\n";
   return kExitOk;
 }
 
 }  // namespace
 
 void registerMotEvalCommand() {
-  registerCommand({"mot-eval", "MOT metrics (MOTA, MOTP, IDF1, ...) of a tracker file vs ground truth",
+  registerCommand({"mot-eval",
+                   "MOT metrics (MOTA, MOTP, IDF1, ...) of a tracker file vs ground truth",
                    "mot-eval GT.txt TEST.txt [--iou 0.5] [--json]\n"
                    "  MOTChallenge text files; boxes pair when IoU >= --iou. MOTP is the mean\n"
                    "  1 - IoU of the matched pairs (py-motmetrics' convention).",

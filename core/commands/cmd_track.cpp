@@ -45,18 +45,23 @@ std::vector<Detection> loadDetections(const SequenceLayout& layout, const std::s
   }
   if (source == "coco") throw FormatError(layout.root.string(), "no COCO detections file");
   if (layout.detectionsMot.empty()) {
-    throw FormatError(layout.root.string(), "no detections (<seq>_detections_coco.json or "
-                                            "<seq>_tracks_mot.txt)");
+    throw FormatError(layout.root.string(),
+                      "no detections (<seq>_detections_coco.json or "
+                      "<seq>_tracks_mot.txt)");
   }
   used = layout.detectionsMot.string();
   return readMot(layout.detectionsMot);
 }
 
 nlohmann::json metricsJson(const eval::MotMetrics& m) {
-  return {{"mota", m.mota},         {"motp", m.motp},
-          {"idf1", m.idf1},         {"id_switches", m.switches},
-          {"fragmentations", m.fragmentations}, {"false_positives", m.falsePositives},
-          {"misses", m.misses},     {"matches", m.matches}};
+  return {{"mota", m.mota},
+          {"motp", m.motp},
+          {"idf1", m.idf1},
+          {"id_switches", m.switches},
+          {"fragmentations", m.fragmentations},
+          {"false_positives", m.falsePositives},
+          {"misses", m.misses},
+          {"matches", m.matches}};
 }
 
 int runTrack(CommandContext& ctx) {
@@ -118,8 +123,10 @@ int runTrack(CommandContext& ctx) {
                         {"review_items", items.size()}};
     nlohmann::json top = nlohmann::json::array();
     for (std::size_t i = 0; i < hints.size() && i < 10; ++i) {
-      top.push_back({{"ending", hints[i].endingId}, {"starting", hints[i].startingId},
-                     {"gap", hints[i].gap}, {"score", hints[i].score}});
+      top.push_back({{"ending", hints[i].endingId},
+                     {"starting", hints[i].startingId},
+                     {"gap", hints[i].gap},
+                     {"score", hints[i].score}});
     }
     j["top_join_hints"] = top;
     if (truth) {
@@ -134,24 +141,25 @@ int runTrack(CommandContext& ctx) {
     ctx.out << j.dump(2) << "\n";
     return kExitOk;
   }
-  ctx.out << used << ": " << dets.size() << " detections -> " << result.trackCount
-          << " tracks (" << result.trackedCount << " tracked, " << result.untrackedCount
-          << " untracked) in " << seconds << " s\n";
+  ctx.out << used << ": " << dets.size() << " detections -> " << result.trackCount << " tracks ("
+          << result.trackedCount << " tracked, " << result.untrackedCount << " untracked) in "
+          << seconds << " s\n";
   ctx.out << hints.size() << " join hints";
   for (std::size_t i = 0; i < hints.size() && i < 5; ++i) {
     ctx.out << (i ? ", " : ": ") << hints[i].endingId << "->" << hints[i].startingId << " ("
             << hints[i].score << ")";
   }
   ctx.out << "\n" << items.size() << " review items\n";
-  for (std::size_t i = 0; i < items.size() && i < 5; ++i) ctx.out << "  " << items[i].message << "\n";
+  for (std::size_t i = 0; i < items.size() && i < 5; ++i)
+    ctx.out << "  " << items[i].message << "\n";
   if (truth) {
     const auto& a = truth->all;
     const auto& p = truth->performer;
     ctx.out << "vs ground truth: MOTA " << a.mota << ", IDF1 " << a.idf1 << ", ID switches "
-            << a.switches << "; performer: " << truth->performerTracks << " tracks, "
-            << p.switches << " ID switches, " << truth->joinsAccepted
-            << " joins accepted for " << truth->performerSwitchesLeft << " left ("
-            << truth->wrongHintsSkipped << " wrong hints skipped)\n";
+            << a.switches << "; performer: " << truth->performerTracks << " tracks, " << p.switches
+            << " ID switches, " << truth->joinsAccepted << " joins accepted for "
+            << truth->performerSwitchesLeft << " left (" << truth->wrongHintsSkipped
+            << " wrong hints skipped)\n";
   }
   if (args.has("out")) ctx.out << "wrote " << args.get("out") << "\n";
   return kExitOk;
@@ -160,8 +168,8 @@ int runTrack(CommandContext& ctx) {
 }  // namespace
 
 void registerTrackCommand() {
-  registerCommand({"track", "track the 2D person detections of a sequence, with join hints",
-                   kUsage, &runTrack});
+  registerCommand({"track", "track the 2D person detections of a sequence, with join hints", kUsage,
+                   &runTrack});
 }
 
 }  // namespace s4d::cli

@@ -100,7 +100,8 @@ TrackTruthReport scoreAgainstTruth(const std::vector<Detection>& tracked,
   r.all = eval::evaluateMot(gtAll, trackedOnly(tracked, truth));
   // The IDs the performer's boxes got: other people's tracks are not the performer's FPs.
   r.performer = eval::evaluateMot(gtPerformer, trackedOnly(tracked, truth, "performer"));
-  for (const auto& [id, isPerformer] : performerTracks(tracked, truth)) r.performerTracks += isPerformer;
+  for (const auto& [id, isPerformer] : performerTracks(tracked, truth))
+    r.performerTracks += isPerformer;
 
   // Oracle review: accept the best correct join hint, re-rank, until no switch is left.
   std::vector<Detection> edited = tracked;  // same order as truth: merges keep positions

@@ -37,9 +37,9 @@ TEST(CmdTrack, TracksAGeneratedSequenceAgainstItsTruth) {
   NullJobContext job;
   synth::generateCapture(synth::lightSynthOptions(6), dir / "seq", job);
   std::string out, err;
-  ASSERT_EQ(run("track", {(dir / "seq").string(), "--json", "--out", (dir / "t.txt").string()},
-                out, err),
-            kExitOk)
+  ASSERT_EQ(
+      run("track", {(dir / "seq").string(), "--json", "--out", (dir / "t.txt").string()}, out, err),
+      kExitOk)
       << err;
   const auto j = nlohmann::json::parse(out);
   std::cout << "track on a light 6 s sequence: " << j.dump() << "\n";
@@ -80,9 +80,9 @@ TEST(CmdTrack, UsageAndBadInput) {
 TEST(CmdMotEval, TudCampusJsonAndErrors) {
   const auto tud = test::sharedTestData() / "mot" / "TUD-Campus";
   std::string out, err;
-  ASSERT_EQ(run("mot-eval", {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--json"},
-                out, err),
-            kExitOk)
+  ASSERT_EQ(
+      run("mot-eval", {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--json"}, out, err),
+      kExitOk)
       << err;
   const auto j = nlohmann::json::parse(out);
   EXPECT_NEAR(j["mota"].get<double>(), 0.526462, 1e-5);
@@ -92,14 +92,13 @@ TEST(CmdMotEval, TudCampusJsonAndErrors) {
             kExitOk);
   EXPECT_NE(out.find("MOTA 0.526"), std::string::npos) << out;
   // A looser threshold matches more.
-  ASSERT_EQ(run("mot-eval", {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--iou",
-                             "0.3", "--json"},
+  ASSERT_EQ(run("mot-eval",
+                {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--iou", "0.3", "--json"},
                 out, err),
             kExitOk);
   EXPECT_GT(nlohmann::json::parse(out)["mota"].get<double>(), 0.526462);
   EXPECT_EQ(run("mot-eval", {(tud / "gt.txt").string()}, out, err), kExitUsage);
-  EXPECT_EQ(run("mot-eval", {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--iou",
-                             "2"},
+  EXPECT_EQ(run("mot-eval", {(tud / "gt.txt").string(), (tud / "test.txt").string(), "--iou", "2"},
                 out, err),
             kExitUsage);
   EXPECT_EQ(run("mot-eval", {(tud / "gt.txt").string(), (tud / "nope.txt").string()}, out, err),
