@@ -19,9 +19,12 @@ struct VideoReaderOptions {
   std::filesystem::path indexCache;
   // Decoder threads (0 = one per core). Frame threading decodes several frames at once: on
   // 1080p GOP-30 H.264 it cut the median random seek from 55 to 37 ms, and single steps
-  // went from 4.4 to 5.7 ms (bench_video).
+  // went from 4.4 to 5.7 ms (bench_video). It is off by default: with frame threads the
+  // decoder reports a corrupt packet late, after frames decoded from it were handed out, and
+  // a damaged file could then show a neighbour's picture under a frame's index (seen once in
+  // VideoBadInput.OverwrittenBytesInTheMiddleNeverReturnAWrongFrame). Slice threads only.
   int decoderThreads = 2;
-  bool frameThreading = true;
+  bool frameThreading = false;
   // Frames the decoder flags as damaged (corrupt data concealed, references missing) raise a
   // FormatError by default; true returns them anyway, with a logged warning.
   bool acceptDamagedFrames = false;
