@@ -211,7 +211,9 @@ void MainWindow::openSequence(const QString& folder) {
       tr("Opening %1").arg(folder),
       [result, path, projectOverride, guiThread](JobContext& job) {
         SubJobContext seqJob(job, 0.0, 0.6);
-        result->sequence = Sequence::open(path, {}, &seqJob);
+        SequenceOpenOptions options;
+        options.summarizeVideo = false;  // indexed once, below, by the frame source
+        result->sequence = Sequence::open(path, options, &seqJob);
         job.reportProgress(0.6, "opening the project");
         try {
           result->project = ProjectSession::open(projectOverride.empty()
@@ -236,11 +238,15 @@ void MainWindow::openSequence(const QString& folder) {
         setProject(std::move(result->project), result->projectProblem);
         inspector_->setSection(tr("Sequence"), {});
         ui::InspectorPanel::Rows rows;
-        for (const auto& s : result->sequence->summaries())
+        for (const auto& summary : result->sequence->summaries()) {
+          StreamSummary s = summary;
+          if (s.name == "video" && result->video) s.count = static_cast<std::size_t>(result->video->info().frameCount);
+          if (s.name == "video" && !result->videoProblem.isEmpty()) s.problems.push_back(result->videoProblem.toStdString());
           rows.emplace_back(QString::fromStdString(s.name),
                             s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
                                             (s.problems.empty() ? QString() : tr(" (%1 problems)").arg(s.problems.size()))
                                       : tr("missing"));
+        }
         inspector_->setSection(tr("Sequence"), rows);
         setWindowTitle(tr("%1 - SLOPER4D Studio").arg(QString::fromStdString(result->sequence->name())));
         rememberRecent(folder);

@@ -11,7 +11,7 @@
 #include "widgets/panels/inspector_panel.h"
 #include "widgets/timeline/playback_controller.h"
 #include "widgets/timeline/timeline_widget.h"
-#include "widgets/video/frame_loader.h"
+#include "widgets/video/qimage_from_rgb.h"
 #include "widgets/video/video_pane.h"
 #include "widgets/viewport/viewport_widget.h"
 
@@ -53,7 +53,7 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
     video_->setReadyCallback([this](const FrameResult& r) {
       if (r.prefetched) return;
       QImage img;
-      if (r.image) img = ui::FrameLoader::toQImage(*r.image);  // copies: the cache keeps its frame
+      if (r.image) img = ui::toQImage(*r.image);  // copies: the cache keeps its frame
       QMetaObject::invokeMethod(
           this, [this, index = r.index, img, error = QString::fromStdString(r.error)] { onVideoFrame(index, img, error); },
           Qt::QueuedConnection);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -90,7 +91,8 @@ void Sequence::summarizeOthers(JobContext& job) {
   for (const auto& [name, path] : files) {
     job.throwIfCancelled();
     job.reportProgress(done++ / 9.0, std::string("reading ") + name);
-    summaries_.push_back(summarizeStream(name, path));
+    const bool skip = !options_.summarizeVideo && std::string_view(name) == "video";
+    summaries_.push_back(skip ? summarizePresence(name, path) : summarizeStream(name, path));
   }
 }
 

@@ -21,6 +21,9 @@ struct SequenceOpenOptions {
   // Read the small per-stream files (labels, BVH, detections, video index) to report counts
   // and problems. The GUI and `info` do; a caller that only wants frames can skip it.
   bool summarizeStreams = true;
+  // The video summary builds the video's frame index; a caller that opens the video itself
+  // (the GUI) turns this off and takes the figures from its own reader.
+  bool summarizeVideo = true;
 };
 
 class LidarFrameFolder;
