@@ -25,6 +25,12 @@ inline constexpr const char* kCorrespondence = "calib.correspondence";
 inline constexpr const char* kSegment = "fit.segment";
 // key = segment id: {"state": "pending"|"accepted"|"rejected", "metrics": {...}}
 inline constexpr const char* kFitResult = "fit.result";
+// key = segment id (same as kFitResult): the fitted motion of that segment, in world
+// coordinates on the LiDAR frames first..last (inclusive, indices into frame_num):
+// {"first": f, "last": f, "poses": (n x 72), "trans": (n x 3), "betas": (10),
+//  "method": "joint"|"icp"}. The sequence's current motion = these where kFitResult is
+// "accepted", the IMU motion of the label file elsewhere.
+inline constexpr const char* kFitMotion = "fit.motion";
 // key = id: {"frame": lidar frame, "label": text}
 inline constexpr const char* kBookmark = "review.bookmark";
 // key = id: {"frame": f, "problem": text, "state": "open"|"done"}
@@ -35,7 +41,8 @@ inline constexpr const char* kReviewItem = "review.item";
 inline constexpr const char* kTrackBox = "track.box";
 // {"keypoints": 17 x [x, y, conf]}
 inline constexpr const char* kKeypointEdit = "track.keypoints";
-// {"removed": [point indices], "added": [[x, y, z], ...]} for track 0 = the performer
+// {"removed": [point indices], "added": [[x, y, z], ...], "invalid": bool} for track 0 =
+// the performer (invalid: the annotator marked the frame's human points unusable)
 inline constexpr const char* kHumanPointEdit = "human.points";
 
 }  // namespace s4d::annotation_kinds
