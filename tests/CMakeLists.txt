@@ -14,7 +14,7 @@ target_compile_definitions(s4d_testsupport PUBLIC
 
 # One test executable per core module: tests/core/<module>/*.cpp.
 foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body project sequence
-                    points synth sync calib track eval commands)
+                    points synth sync calib track eval mocap detect mapping fit export commands)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
 # Tests that use the synthetic generator as their oracle.
@@ -23,6 +23,13 @@ target_link_libraries(test_sequence PRIVATE s4d_synth)
 if(TARGET test_sync)
   target_link_libraries(test_sync PRIVATE s4d_synth)
 endif()
+
+# Modules whose tests run on generated captures.
+foreach(_m IN ITEMS detect mapping fit export mocap commands)
+  if(TARGET test_${_m})
+    target_link_libraries(test_${_m} PRIVATE s4d_synth)
+  endif()
+endforeach()
 
 if(S4D_BUILD_GUI)
   add_subdirectory(widgets)
