@@ -25,7 +25,7 @@ if(TARGET test_sync)
 endif()
 
 # Modules whose tests run on generated captures.
-foreach(_m IN ITEMS detect mapping fit export mocap commands)
+foreach(_m IN ITEMS points calib track eval detect mapping fit export mocap commands)
   if(TARGET test_${_m})
     target_link_libraries(test_${_m} PRIVATE s4d_synth)
   endif()
