@@ -12,6 +12,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file_util.h"
+#include "core/project/project_paths.h"
 #include "core/project/migrations.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
@@ -218,5 +219,17 @@ TEST(ProjectFiles, MissingFileWithoutCreateIsAClearError) {
   }
 }
 
+}  // namespace
+}  // namespace s4d
+
+namespace s4d {
+namespace {
+TEST(ProjectPaths, CacheDirSitsBesideTheProjectFile) {
+  EXPECT_EQ(projectCacheDir("/data/seq001/seq001.s4dproj"),
+            std::filesystem::path("/data/seq001/seq001.s4dcache"));
+  EXPECT_EQ(projectCacheDir("/data/seq001/seq001.s4dproj", "lod"),
+            std::filesystem::path("/data/seq001/seq001.s4dcache/lod"));
+  EXPECT_EQ(projectCacheDir("elsewhere/p.s4dproj"), std::filesystem::path("elsewhere/p.s4dcache"));
+}
 }  // namespace
 }  // namespace s4d
