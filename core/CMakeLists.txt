@@ -13,7 +13,7 @@ s4d_core_module(video DEPENDS s4d_model PkgConfig::FFMPEG)    # FFmpeg decode/se
 s4d_core_module(body DEPENDS s4d_npz s4d_model)               # SMPL model, LBS, procedural body
 s4d_core_module(project DEPENDS s4d_base SQLite::SQLite3 nlohmann_json::nlohmann_json)  # SQLite project store, commands, undo
 s4d_core_module(sequence DEPENDS s4d_pointcloud s4d_formats s4d_labels s4d_video s4d_body s4d_npz nlohmann_json::nlohmann_json)
-s4d_core_module(points DEPENDS s4d_model s4d_pointcloud pcl_common pcl_kdtree pcl_search pcl_filters
+s4d_core_module(points DEPENDS s4d_model s4d_pointcloud s4d_labels nlohmann_json::nlohmann_json pcl_common pcl_kdtree pcl_search pcl_filters
                 pcl_sample_consensus pcl_segmentation)        # PCL-backed point algorithms
 s4d_core_module(synth DEPENDS s4d_body s4d_pointcloud s4d_video s4d_labels s4d_formats s4d_npz
                 opencv_core opencv_imgproc)                   # synthetic capture generator
