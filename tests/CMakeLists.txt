@@ -14,7 +14,7 @@ target_compile_definitions(s4d_testsupport PUBLIC
 
 # One test executable per core module: tests/core/<module>/*.cpp.
 foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body project sequence
-                    points synth sync calib track eval mocap detect mapping fit export commands)
+                    points synth sync calib track eval overlay mocap detect mapping fit export commands)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
 # Tests that use the synthetic generator as their oracle.
@@ -25,7 +25,7 @@ if(TARGET test_sync)
 endif()
 
 # Modules whose tests run on generated captures.
-foreach(_m IN ITEMS points calib track eval detect mapping fit export mocap commands)
+foreach(_m IN ITEMS points calib track eval overlay detect mapping fit export mocap commands)
   if(TARGET test_${_m})
     target_link_libraries(test_${_m} PRIVATE s4d_synth)
   endif()
