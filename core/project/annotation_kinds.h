@@ -31,6 +31,8 @@ inline constexpr const char* kFitResult = "fit.result";
 //  "method": "joint"|"icp"}. The sequence's current motion = these where kFitResult is
 // "accepted", the IMU motion of the label file elsewhere.
 inline constexpr const char* kFitMotion = "fit.motion";
+// key "performer": {"track": id} the 2D track (track.box id) that is the performer
+inline constexpr const char* kPerformerTrack = "track.performer";
 // key = id: {"frame": lidar frame, "label": text}
 inline constexpr const char* kBookmark = "review.bookmark";
 // key = id: {"frame": f, "problem": text, "state": "open"|"done"}
