@@ -22,7 +22,7 @@ s4d_core_module(calib DEPENDS s4d_model s4d_points opencv_core opencv_imgproc op
                 opencv_videoio nlohmann_json::nlohmann_json)  # intrinsics, PnP, ground plane, R_WI
 s4d_core_module(track DEPENDS s4d_model s4d_formats)          # 2D tracker, track edits
 s4d_core_module(eval DEPENDS s4d_model s4d_body s4d_formats s4d_pickle s4d_track)  # MPJPE, APE/RPE, MOT metrics
-s4d_core_module(overlay DEPENDS s4d_model s4d_body s4d_labels s4d_formats)  # 2D overlays of a video frame
+s4d_core_module(overlay DEPENDS s4d_model s4d_body s4d_labels s4d_formats s4d_track)  # 2D overlays of a video frame
 s4d_core_module(mocap DEPENDS s4d_body s4d_formats s4d_npz)  # BVH skeleton motion to SMPL
 s4d_core_module(detect DEPENDS s4d_model s4d_video s4d_track s4d_formats opencv_core opencv_imgproc opencv_objdetect)  # people detection in video
 s4d_core_module(mapping DEPENDS s4d_model s4d_pointcloud s4d_points pcl_common pcl_kdtree pcl_search
