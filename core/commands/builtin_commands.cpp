@@ -18,6 +18,7 @@ void registerBuiltinCommands() {
   registerPnpCommand();
   registerApeCommand();
   registerRpeCommand();
+  registerSegmentCommand();
 }
 
 }  // namespace s4d::cli

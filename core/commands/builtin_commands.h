@@ -12,5 +12,6 @@ void registerCalibrateIntrinsicsCommand();
 void registerPnpCommand();
 void registerApeCommand();
 void registerRpeCommand();
+void registerSegmentCommand();
 
 }  // namespace s4d::cli

@@ -1,0 +1,155 @@
+// `--headless segment SEQ [--out FILE] [--json] ...`: segments the performer's LiDAR points in
+// every frame of a sequence, writes <seq>/<seq>_human_points.json and, when the sequence has a
+// ground_truth/human_points.json (generated captures), reports precision and recall.
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/commands/args.h"
+#include "core/commands/builtin_commands.h"
+#include "core/commands/command.h"
+#include "core/labels/labels.h"
+#include "core/pointcloud/lidar_frame_folder.h"
+#include "core/points/human_points_metrics.h"
+#include "core/points/sequence_human_segmenter.h"
+#include "core/sequence/sequence_layout.h"
+
+namespace s4d::cli {
+namespace {
+
+const char* kUsage =
+    "segment SEQ [--out FILE] [--json] [--first N] [--last N] [--at X,Y,Z] [--worst N]\n"
+    "            [--crop-radius M] [--cluster-tolerance M] [--min-points N]\n"
+    "  Segments the performer's points in each LiDAR frame of sequence folder SEQ: crop around\n"
+    "  the predicted body (previous frame, moved by the IMU motion of <seq>_labels.pkl), ground\n"
+    "  removal, Euclidean clustering, validity rules. Writes SEQ/<seq>_human_points.json (or\n"
+    "  --out FILE). --at gives the performer's position in the first frame (needed without a\n"
+    "  label file). With SEQ/ground_truth/human_points.json prints precision and recall\n"
+    "  (micro-averaged over frames; invalid frames count as empty) and the --worst N frames\n"
+    "  (default 5).";
+
+Eigen::Vector3d parsePoint(const std::string& text) {
+  std::stringstream ss(text);
+  Eigen::Vector3d p;
+  char c1 = 0, c2 = 0;
+  if (!(ss >> p.x() >> c1 >> p.y() >> c2 >> p.z()) || c1 != ',' || c2 != ',' || !p.allFinite())
+    throw UsageError("--at expects X,Y,Z, got '" + text + "'");
+  return p;
+}
+
+nlohmann::json frameScoreJson(const points::HumanPointsFrameScore& s,
+                              const points::SequenceSegmentation& result) {
+  nlohmann::json j = {{"frame_id", s.frameId},           {"precision", s.precision},
+                      {"recall", s.recall},              {"true_positives", s.truePositives},
+                      {"false_positives", s.falsePositives}, {"false_negatives", s.falseNegatives}};
+  for (const auto& f : result.frames)
+    if (f.frameId == s.frameId && !f.segment.reason.empty()) j["reason"] = f.segment.reason;
+  return j;
+}
+
+int runSegment(CommandContext& ctx) {
+  ArgParser args;
+  args.flag("json").option("out").option("first").option("last").option("at").option("worst");
+  args.option("crop-radius").option("cluster-tolerance").option("min-points");
+  args.parse(ctx.args, 1, 1);
+  points::SequenceSegmentationOptions options;
+  options.firstFrame = args.getInt("first", 0);
+  options.lastFrame = args.getInt("last", -1);
+  options.frame.cropRadius = args.getDouble("crop-radius", options.frame.cropRadius);
+  options.frame.clusterTolerance =
+      args.getDouble("cluster-tolerance", options.frame.clusterTolerance);
+  options.frame.minPoints = int(args.getInt("min-points", options.frame.minPoints));
+  if (args.has("at")) options.initialPosition = parsePoint(args.get("at"));
+  const long long worstCount = args.getInt("worst", 5);
+  if (worstCount < 0) throw UsageError("--worst must be >= 0");
+  try {
+    options.check();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+
+  const SequenceLayout layout = discoverSequence(args.positional()[0]);
+  if (layout.lidarFramesDir.empty() || !std::filesystem::is_directory(layout.lidarFramesDir))
+    throw FormatError(layout.root.string(), "no LiDAR frame folder (lidar_data/lidar_frames_rot)");
+  const LidarFrameFolder folder(layout.lidarFramesDir);  // the segmenter streams its frames
+  points::SegmentationGuide guide;
+  if (!layout.labels.empty()) {
+    guide = points::guideFromLabels(labels::readLabels(layout.labels), folder.size());
+  } else if (!options.initialPosition) {
+    throw FormatError(layout.root.string(),
+                      "no label file (<seq>_labels.pkl) to predict the performer from, and no "
+                      "--at position");
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  const points::SequenceSegmentation result =
+      points::segmentSequence(folder, guide, options, ctx.job);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::filesystem::path out =
+      args.has("out") ? std::filesystem::path(args.get("out")) : points::humanPointsPath(layout.root);
+  points::writeHumanPoints(out, result.asFileFrames());
+
+  std::optional<points::HumanPointsScore> score;
+  const auto truthFile = layout.groundTruthDir / "human_points.json";
+  if (!layout.groundTruthDir.empty() && std::filesystem::is_regular_file(truthFile))
+    score = points::scoreHumanPoints(result.asFileFrames(), points::readHumanPoints(truthFile));
+  const auto worst = score ? points::worstFrames(*score, std::size_t(worstCount))
+                           : std::vector<points::HumanPointsFrameScore>{};
+  const double msPerFrame = result.frames.empty() ? 0 : 1000 * seconds / result.frames.size();
+
+  if (args.has("json")) {
+    nlohmann::json j = {{"sequence", layout.name},
+                        {"frames", result.frames.size()},
+                        {"valid_frames", result.validFrames},
+                        {"points", result.totalIndices},
+                        {"seconds", seconds},
+                        {"ms_per_frame", msPerFrame},
+                        {"out", out.string()}};
+    if (score) {
+      nlohmann::json w = nlohmann::json::array();
+      for (const auto& s : worst) w.push_back(frameScoreJson(s, result));
+      j["truth"] = {{"file", truthFile.string()},
+                    {"frames", score->frames},
+                    {"precision", score->precision},
+                    {"recall", score->recall},
+                    {"true_positives", score->truePositives},
+                    {"false_positives", score->falsePositives},
+                    {"false_negatives", score->falseNegatives},
+                    {"worst_frames", w}};
+    }
+    ctx.out << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  ctx.out << layout.name << ": " << result.frames.size() << " frames, " << result.validFrames
+          << " valid, " << result.totalIndices << " human points in " << seconds << " s ("
+          << msPerFrame << " ms/frame)\n";
+  if (score) {
+    ctx.out << "vs ground truth (" << score->frames << " frames): precision " << score->precision
+            << ", recall " << score->recall << " (tp " << score->truePositives << ", fp "
+            << score->falsePositives << ", fn " << score->falseNegatives << ")\n";
+    for (const auto& s : worst) {
+      ctx.out << "  frame " << s.frameId << ": precision " << s.precision << ", recall "
+              << s.recall << " (fp " << s.falsePositives << ", fn " << s.falseNegatives << ")";
+      const auto& f = result.frames;
+      for (const auto& x : f)
+        if (x.frameId == s.frameId && !x.segment.reason.empty()) ctx.out << " " << x.segment.reason;
+      ctx.out << "\n";
+    }
+  }
+  ctx.out << "wrote " << out.string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerSegmentCommand() {
+  registerCommand({"segment", "segment the performer's LiDAR points in every frame of a sequence",
+                   kUsage, &runSegment});
+}
+
+}  // namespace s4d::cli
