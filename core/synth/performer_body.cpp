@@ -45,7 +45,11 @@ PerformerBody::PerformerBody(const BodyModel& model, const std::array<double, 10
           p += w.weight *
                (tr.rotation[w.index] * (rest - tr.restJoint[w.index]) + tr.position[w.index]);
         }
-        gap = std::min(gap, p.z() - scene.heightAt(p.x(), p.y(), p.z() + 0.5));
+        // The pose is evaluated with the pelvis at z = 0, so the search for the surface
+        // starts at a fixed world height above every walkable surface: a ray starting
+        // inside a stair block sees no surface and the body would sink into the stairs.
+        const double support = scene.heightAt(p.x(), p.y());
+        gap = std::min(gap, p.z() - support);
       }
       if (!std::isfinite(gap)) gap = 0;
       zGrid_[k] = f.trans.z() - gap + script_.at(t).lift;

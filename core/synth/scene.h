@@ -49,8 +49,11 @@ class Scene {
   // Nearest hit along origin + t * direction (direction unit) with tMin < t < tMax.
   std::optional<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                   double tMin, double tMax) const;
+  // Walkable surfaces (ground, stairs, platform, ramp) lie below this height; tree crowns
+  // and wall tops above it. Support searches start here so a step is never missed.
+  static constexpr double kMaxSupportHeight = 2.0;
   // Height of the walkable surface under (x, y): the highest top below `below`.
-  double heightAt(double x, double y, double below = 50.0) const;
+  double heightAt(double x, double y, double below = kMaxSupportHeight) const;
   // True when p lies strictly inside some primitive other than `exclude` (by more than margin).
   bool inside(const Eigen::Vector3d& p, int exclude, double margin = 1e-3) const;
 
