@@ -18,6 +18,8 @@ void registerBuiltinCommands() {
   registerPnpCommand();
   registerApeCommand();
   registerRpeCommand();
+  registerEvalCommand();
+  registerExportCommand();
   registerSegmentCommand();
 }
 

@@ -12,6 +12,8 @@ void registerCalibrateIntrinsicsCommand();
 void registerPnpCommand();
 void registerApeCommand();
 void registerRpeCommand();
+void registerEvalCommand();
+void registerExportCommand();
 void registerSegmentCommand();
 
 }  // namespace s4d::cli

@@ -1,0 +1,184 @@
+#include "core/export/export_inputs.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/base/error.h"
+#include "core/formats/mot_text.h"
+#include "core/project/annotation_kinds.h"
+
+namespace s4d {
+namespace {
+
+nlohmann::json parseStored(const std::string& text, const std::string& file,
+                           const std::string& what) {
+  auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw FormatError(file, what + ": not a JSON object");
+  return j;
+}
+
+double number(const nlohmann::json& j, const char* key, const std::string& file,
+              const std::string& what) {
+  if (!j.contains(key) || !j[key].is_number()) {
+    throw FormatError(file, what + ": missing number '" + key + "'");
+  }
+  return j[key].get<double>();
+}
+
+void readCalibration(ExportInputs& in) {
+  if (in.labels.rgbInfo) {
+    in.camera = in.labels.rgbInfo->camera;
+    in.lidarToCamera = in.labels.rgbInfo->lidarToCamera;
+  }
+  if (!in.project) return;
+  const std::string file = in.project->file().string();
+  if (const auto k = in.project->get(annotation_kinds::kIntrinsics, "camera")) {
+    const auto j = parseStored(*k, file, "calib.intrinsics");
+    CameraIntrinsics c = in.camera.value_or(CameraIntrinsics{});
+    c.fx = number(j, "fx", file, "calib.intrinsics");
+    c.fy = number(j, "fy", file, "calib.intrinsics");
+    c.cx = number(j, "cx", file, "calib.intrinsics");
+    c.cy = number(j, "cy", file, "calib.intrinsics");
+    if (j.contains("width")) c.width = int(number(j, "width", file, "calib.intrinsics"));
+    if (j.contains("height")) c.height = int(number(j, "height", file, "calib.intrinsics"));
+    if (j.contains("dist")) {
+      const auto& d = j["dist"];
+      if (!d.is_array() || d.size() != 5) {
+        throw FormatError(file, "calib.intrinsics: dist must hold 5 numbers");
+      }
+      for (int i = 0; i < 5; ++i) c.dist[i] = d[i].get<double>();
+    }
+    in.camera = c;
+  }
+  if (const auto e = in.project->get(annotation_kinds::kExtrinsics, "lidar2cam")) {
+    const auto j = parseStored(*e, file, "calib.extrinsics");
+    if (!j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 16) {
+      throw FormatError(file, "calib.extrinsics: matrix must hold 16 numbers");
+    }
+    for (int i = 0; i < 16; ++i) in.lidarToCamera(i / 4, i % 4) = j["matrix"][i].get<double>();
+  }
+}
+
+void readTracks(ExportInputs& in) {
+  if (in.project) {
+    const std::string file = in.project->file().string();
+    for (const std::int64_t track : in.project->tracks(annotation_kinds::kTrackBox)) {
+      for (const FrameItem& item : in.project->trackItems(annotation_kinds::kTrackBox, track)) {
+        const auto j = parseStored(item.value, file, "track.box");
+        if (!j.contains("box") || !j["box"].is_array() || j["box"].size() != 4) {
+          throw FormatError(file, "track.box of track " + std::to_string(track) + " frame " +
+                                      std::to_string(item.frame) + ": box must hold 4 numbers");
+        }
+        Detection d;
+        d.frame = static_cast<int>(item.frame);
+        d.trackId = static_cast<int>(track);
+        d.box = {j["box"][0].get<double>(), j["box"][1].get<double>(), j["box"][2].get<double>(),
+                 j["box"][3].get<double>()};
+        d.score = j.value("conf", 1.0);
+        in.tracks.push_back(d);
+      }
+    }
+    if (!in.tracks.empty()) in.tracksSource = file;
+    if (const auto p = in.project->get(annotation_kinds::kPerformerTrack, "performer")) {
+      const auto j = parseStored(*p, file, "track.performer");
+      in.performerTrack = static_cast<int>(number(j, "track", file, "track.performer"));
+    }
+  }
+  const auto& mot = in.sequence->layout().detectionsMot;
+  if (in.tracks.empty() && !mot.empty()) {
+    in.tracks = readMot(mot);
+    in.tracksSource = mot.string();
+  }
+  std::stable_sort(in.tracks.begin(), in.tracks.end(), [](const Detection& a, const Detection& b) {
+    return a.frame != b.frame ? a.frame < b.frame : a.trackId < b.trackId;
+  });
+}
+
+// Index of the time nearest `t` among n times sorted ascending (binary search: the video
+// has tens of thousands of frames to place).
+template <class TimeAt>
+std::size_t nearestSorted(std::size_t n, double t, TimeAt timeAt) {
+  std::size_t lo = 0, hi = n;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (timeAt(mid) < t) lo = mid + 1; else hi = mid;
+  }
+  if (lo == n) return n - 1;
+  if (lo > 0 && std::abs(timeAt(lo - 1) - t) <= std::abs(timeAt(lo) - t)) return lo - 1;
+  return lo;
+}
+
+}  // namespace
+
+ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
+                              const ExportInputOptions& options) {
+  ExportInputs in;
+  SequenceOpenOptions so;
+  so.summarizeStreams = false;
+  so.summarizeVideo = false;
+  in.sequence = Sequence::open(sequenceDir, so);
+  const SequenceLayout& layout = in.sequence->layout();
+  if (layout.labels.empty()) throw FormatError(sequenceDir.string(), "no <seq>_labels.pkl");
+  in.labels = labels::readLabels(layout.labels);
+  const auto projectFile =
+      options.projectFile.empty() ? layout.defaultProjectFile() : options.projectFile;
+  if (std::filesystem::is_regular_file(projectFile)) {
+    ProjectOpenOptions po;
+    po.createIfMissing = false;
+    in.project = std::make_unique<ProjectStore>(projectFile, po);
+  } else if (!options.projectFile.empty()) {
+    throw FormatError(projectFile.string(), "no such project file");
+  }
+  in.motion = currentMotion(in.labels, in.project.get());
+  readCalibration(in);
+  readTracks(in);
+  return in;
+}
+
+std::optional<Eigen::Matrix4d> cameraPoseAt(const ExportInputs& in, double lidarTime) {
+  const auto& traj = in.labels.firstPerson.lidarTraj;
+  Eigen::Vector3d xyz;
+  Eigen::Quaterniond q;
+  if (!traj.empty()) {
+    const auto& row =
+        traj[nearestSorted(traj.size(), lidarTime, [&](std::size_t i) { return traj[i][8]; })];
+    xyz = Eigen::Vector3d(row[1], row[2], row[3]);
+    q = Eigen::Quaterniond(row[7], row[4], row[5], row[6]);
+  } else if (!in.sequence->lidarTrajectory().empty()) {
+    const auto& t = in.sequence->lidarTrajectory();
+    const TimedPose& p =
+        t[nearestSorted(t.size(), lidarTime, [&](std::size_t i) { return t[i].time; })];
+    xyz = p.translation;
+    q = p.rotation;
+  } else {
+    return std::nullopt;
+  }
+  Eigen::Matrix4d worldToLidar = Eigen::Matrix4d::Identity();
+  const Eigen::Matrix3d r = q.normalized().toRotationMatrix().transpose();
+  worldToLidar.topLeftCorner<3, 3>() = r;
+  worldToLidar.topRightCorner<3, 1>() = -r * xyz;
+  return Eigen::Matrix4d(in.lidarToCamera * worldToLidar);
+}
+
+int labelFrameAt(const ExportInputs& in, double lidarTime) {
+  const auto& traj = in.labels.firstPerson.lidarTraj;
+  const std::size_t n = in.motion.motion.size();
+  if (n == 0) return -1;
+  if (traj.size() == n) {
+    return static_cast<int>(nearestSorted(n, lidarTime, [&](std::size_t i) { return traj[i][8]; }));
+  }
+  const auto& times = in.sequence->lidarTimes();
+  int best = -1;
+  double bestGap = 0;
+  for (std::size_t i = 0; i < n && i < in.labels.frameNum.size(); ++i) {
+    const auto f = in.labels.frameNum[i];
+    if (f < 0 || std::size_t(f) >= times.size()) continue;
+    const double gap = std::abs(times[f] - lidarTime);
+    if (best < 0 || gap < bestGap) best = int(i), bestGap = gap;
+  }
+  return best;
+}
+
+}  // namespace s4d
