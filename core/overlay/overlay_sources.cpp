@@ -35,7 +35,11 @@ void readDetections(const OverlayFiles& files, OverlayInputs& in) {
   std::vector<Detection> mot, coco;
   if (isFile(files.detectionsMot)) mot = readMot(files.detectionsMot);
   if (isFile(files.detectionsCoco))
-    for (auto& r : readCocoResults(files.detectionsCoco)) coco.push_back(r.detection);
+    for (auto& r : readCocoResults(files.detectionsCoco)) {
+      // A sequence's own detections number images by their 0-based video frame.
+      r.detection.frame = static_cast<int>(r.imageId);
+      coco.push_back(r.detection);
+    }
   // The sequence's tracker writes both files from one list of detections: same order,
   // so a COCO skeleton takes the MOT ID of the entry at its position.
   const bool paired =
