@@ -31,9 +31,17 @@ foreach(_m IN ITEMS points calib track eval overlay detect mapping fit export mo
   endif()
 endforeach()
 
+# Crash safety: the SIGKILL session test and its child program.
+add_subdirectory(reliability)
+if(S4D_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 if(S4D_BUILD_GUI)
   add_subdirectory(widgets)
   add_subdirectory(app)
+  add_subdirectory(plugins)
+  add_subdirectory(packaging)
 endif()
 if(S4D_BUILD_BENCH AND benchmark_FOUND)
   add_subdirectory(bench)
