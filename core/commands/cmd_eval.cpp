@@ -48,9 +48,9 @@ int runEval(CommandContext& ctx) {
   if (!glamr && !args.has("reference")) throw UsageError("--reference or --estimate is required");
   const std::string alignName = args.get("align", glamr ? "sim3" : "none");
   const auto align = eval::parseTrajectoryAlignment(alignName);
-  if (!align || (*align != eval::TrajectoryAlignment::None &&
-                 *align != eval::TrajectoryAlignment::Se3 &&
-                 *align != eval::TrajectoryAlignment::Sim3)) {
+  if (!align ||
+      (*align != eval::TrajectoryAlignment::None && *align != eval::TrajectoryAlignment::Se3 &&
+       *align != eval::TrajectoryAlignment::Sim3)) {
     throw UsageError("--align expects se3, sim3 or none, got '" + alignName + "'");
   }
   MotionEvalOptions options;
@@ -101,8 +101,8 @@ int runEval(CommandContext& ctx) {
 }  // namespace
 
 void registerEvalCommand() {
-  registerCommand({"eval", "MPJPE/PA-MPJPE/G-MPJPE and ATE/RPE of a sequence's motion", kUsage,
-                   &runEval});
+  registerCommand(
+      {"eval", "MPJPE/PA-MPJPE/G-MPJPE and ATE/RPE of a sequence's motion", kUsage, &runEval});
 }
 
 }  // namespace s4d::cli

@@ -49,8 +49,8 @@ int runExport(CommandContext& ctx) {
   if (o.video.pointStride < 1) throw UsageError("--point-stride must be >= 1");
   const ExportResult r = exportSequence(args.positional()[0], out, parts, o, ctx.job);
   if (args.has("json")) {
-    nlohmann::json j = {{"out", out.string()}, {"files", nlohmann::json::array()},
-                        {"notes", r.notes}};
+    nlohmann::json j = {
+        {"out", out.string()}, {"files", nlohmann::json::array()}, {"notes", r.notes}};
     for (const auto& f : r.files) j["files"].push_back(f.filename().string());
     ctx.out << j.dump(2) << "\n";
     return kExitOk;

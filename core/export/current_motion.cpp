@@ -52,8 +52,8 @@ void applySegment(const std::string& id, const nlohmann::json& m, const std::str
   const auto frames = static_cast<std::int64_t>(current.motion.size());
   if (first < 0 || last < first || last >= frames) {
     throw FormatError(file, what + ": frames " + std::to_string(first) + ".." +
-                                std::to_string(last) + " outside the " +
-                                std::to_string(frames) + " label frames");
+                                std::to_string(last) + " outside the " + std::to_string(frames) +
+                                " label frames");
   }
   const auto n = static_cast<std::size_t>(last - first + 1);
   if (!m.contains("poses") || !m.contains("trans")) {

@@ -103,7 +103,10 @@ std::size_t nearestSorted(std::size_t n, double t, TimeAt timeAt) {
   std::size_t lo = 0, hi = n;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (timeAt(mid) < t) lo = mid + 1; else hi = mid;
+    if (timeAt(mid) < t)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (lo == n) return n - 1;
   if (lo > 0 && std::abs(timeAt(lo - 1) - t) <= std::abs(timeAt(lo) - t)) return lo - 1;

@@ -22,8 +22,7 @@ void prepareOutDir(const std::filesystem::path& out, bool force) {
   std::filesystem::create_directories(out);
 }
 
-std::optional<MotionEvalResult> evaluateForReport(const ExportInputs& in,
-                                                  const BodyModel& model,
+std::optional<MotionEvalResult> evaluateForReport(const ExportInputs& in, const BodyModel& model,
                                                   const ExportOptions& o, std::string& source,
                                                   JobContext& job) {
   const auto& layout = in.sequence->layout();
@@ -50,13 +49,19 @@ ExportParts ExportParts::parse(const std::string& list) {
   std::stringstream ss(list);
   std::string part;
   while (std::getline(ss, part, ',')) {
-    if (part == "labels") p.labels = true;
-    else if (part == "tracks") p.tracks = true;
-    else if (part == "trajectories") p.trajectories = true;
-    else if (part == "video") p.video = true;
-    else if (part == "report") p.report = true;
-    else throw InvalidArgument("unknown export part '" + part +
-                               "' (labels, tracks, trajectories, video, report)");
+    if (part == "labels")
+      p.labels = true;
+    else if (part == "tracks")
+      p.tracks = true;
+    else if (part == "trajectories")
+      p.trajectories = true;
+    else if (part == "video")
+      p.video = true;
+    else if (part == "report")
+      p.report = true;
+    else
+      throw InvalidArgument("unknown export part '" + part +
+                            "' (labels, tracks, trajectories, video, report)");
   }
   return p;
 }
@@ -80,8 +85,10 @@ ExportResult exportSequence(const std::filesystem::path& sequenceDir,
   }
   if (parts.tracks) {
     const auto path = outDir / (name + "_tracks.txt");
-    if (exportTracks(in, path)) result.files.push_back(path);
-    else result.notes.push_back("tracks: the sequence has no tracked boxes");
+    if (exportTracks(in, path))
+      result.files.push_back(path);
+    else
+      result.notes.push_back("tracks: the sequence has no tracked boxes");
   }
   if (parts.trajectories) {
     SubJobContext sub(job, 0.15, 0.25);

@@ -23,8 +23,8 @@ struct ExportParts {
 };
 
 struct ExportOptions {
-  bool force = false;               // write into a non-empty folder (same names replaced)
-  std::filesystem::path modelNpz;   // SMPL-layout body model; empty = the procedural body
+  bool force = false;                 // write into a non-empty folder (same names replaced)
+  std::filesystem::path modelNpz;     // SMPL-layout body model; empty = the procedural body
   std::filesystem::path projectFile;  // empty = <seq>/<seq>.s4dproj when it exists
   // Report reference: "auto" (ground_truth when the sequence has one), "none", or a spec of
   // readReferenceMotion() (ground_truth, FILE.npz, FILE.pkl).

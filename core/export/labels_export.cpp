@@ -121,7 +121,8 @@ labels::Labels buildExportLabels(const ExportInputs& in, JobContext& job) {
     if (in.performerTrack) {
       std::fill(rf.bbox.begin(), rf.bbox.end(), std::nullopt);
       for (const Detection& d : in.tracks) {
-        if (d.trackId == *in.performerTrack && d.frame >= 0 && std::size_t(d.frame) < rf.bbox.size())
+        if (d.trackId == *in.performerTrack && d.frame >= 0 &&
+            std::size_t(d.frame) < rf.bbox.size())
           rf.bbox[std::size_t(d.frame)] = d.box;
       }
     }

@@ -62,8 +62,9 @@ FramedMotion readLabelsTruth(const std::filesystem::path& path) {
     throw FormatError(path.string(), "second_person has no opt_pose/opt_trans to compare with");
   }
   if (sp.optPose->size() != sp.optTrans->size() || sp.optPose->size() != l.frameNum.size()) {
-    throw FormatError(path.string(), "second_person opt_pose, opt_trans and frame_num differ in "
-                                     "length");
+    throw FormatError(path.string(),
+                      "second_person opt_pose, opt_trans and frame_num differ in "
+                      "length");
   }
   FramedMotion out;
   out.source = path.string();

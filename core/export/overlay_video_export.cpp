@@ -17,11 +17,25 @@ namespace s4d {
 namespace {
 
 // COCO-17 limbs (keypoint index pairs).
-constexpr std::array<std::array<int, 2>, 19> kCocoLimbs{{{15, 13}, {13, 11}, {16, 14}, {14, 12},
-                                                         {11, 12}, {5, 11}, {6, 12}, {5, 6},
-                                                         {5, 7}, {6, 8}, {7, 9}, {8, 10},
-                                                         {1, 2}, {0, 1}, {0, 2}, {1, 3},
-                                                         {2, 4}, {3, 5}, {4, 6}}};
+constexpr std::array<std::array<int, 2>, 19> kCocoLimbs{{{15, 13},
+                                                         {13, 11},
+                                                         {16, 14},
+                                                         {14, 12},
+                                                         {11, 12},
+                                                         {5, 11},
+                                                         {6, 12},
+                                                         {5, 6},
+                                                         {5, 7},
+                                                         {6, 8},
+                                                         {7, 9},
+                                                         {8, 10},
+                                                         {1, 2},
+                                                         {0, 1},
+                                                         {0, 2},
+                                                         {1, 3},
+                                                         {2, 4},
+                                                         {3, 5},
+                                                         {4, 6}}};
 
 cv::Scalar trackColour(int id) {
   const int h = (id * 47) % 180;  // distinct hues for neighbouring IDs
@@ -52,7 +66,10 @@ std::vector<std::array<int, 2>> uniqueEdges(const FaceMatrix& faces) {
 class OverlayPainter {
  public:
   OverlayPainter(const ExportInputs& in, const BodyModel& model, const OverlayVideoOptions& o)
-      : in_(in), model_(model), o_(o), edges_(uniqueEdges(model.faces())),
+      : in_(in),
+        model_(model),
+        o_(o),
+        edges_(uniqueEdges(model.faces())),
         shaped_(shapeBody(model, in.motion.motion.betas)) {}
 
   void paint(int frame, cv::Mat& img) {
@@ -113,8 +130,8 @@ class OverlayPainter {
   static void drawSkeleton(const CocoSkeleton& s, cv::Mat& img) {
     for (const auto& [a, b] : kCocoLimbs) {
       if (s[a].confidence <= 0 || s[b].confidence <= 0) continue;
-      cv::line(img, cv::Point2d(s[a].x, s[a].y), cv::Point2d(s[b].x, s[b].y),
-               cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
+      cv::line(img, cv::Point2d(s[a].x, s[a].y), cv::Point2d(s[b].x, s[b].y), cv::Scalar(0, 255, 0),
+               2, cv::LINE_AA);
     }
     for (const auto& p : s) {
       if (p.confidence > 0) cv::circle(img, cv::Point2d(p.x, p.y), 3, cv::Scalar(255, 255, 0), -1);

@@ -17,11 +17,20 @@ std::string escapeHtml(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -36,7 +45,8 @@ std::string fixed(double v, int decimals = 3) {
 std::string statisticsRow(const std::string& name, const eval::ErrorStatistics& s,
                           const std::string& unit) {
   std::string row = "<tr><th>" + escapeHtml(name) + " (" + unit + ")</th>";
-  for (const double v : {s.rmse, s.mean, s.median, s.std, s.min, s.max}) row += "<td>" + fixed(v) + "</td>";
+  for (const double v : {s.rmse, s.mean, s.median, s.std, s.min, s.max})
+    row += "<td>" + fixed(v) + "</td>";
   return row + "</tr>\n";
 }
 
@@ -84,8 +94,9 @@ std::string htmlPage(const ReportInputs& r, const nlohmann::json& summary) {
       << "</p>\n<table><tr><th></th><th>rmse</th><th>mean</th><th>median</th><th>std</th>"
       << "<th>min</th><th>max</th></tr>\n"
       << statisticsRow("MPJPE", e.mpjpe, "mm") << statisticsRow("PA-MPJPE", e.paMpjpe, "mm")
-      << statisticsRow("G-MPJPE", e.globalMpjpe, "mm") << statisticsRow("ATE", e.ate.statistics, "m")
-      << statisticsRow("RPE", e.rpe.statistics, "m") << "</table>\n";
+      << statisticsRow("G-MPJPE", e.globalMpjpe, "mm")
+      << statisticsRow("ATE", e.ate.statistics, "m") << statisticsRow("RPE", e.rpe.statistics, "m")
+      << "</table>\n";
     h << svgLinePlot(e.body.mpjpe, "MPJPE per frame", "mm")
       << svgLinePlot(e.body.globalMpjpe, "G-MPJPE per frame", "mm")
       << svgLinePlot(e.ate.errors, "ATE per frame", "m");

@@ -18,8 +18,8 @@ struct ReportInputs {
   const ExportInputs* inputs = nullptr;
   std::optional<MotionEvalResult> evaluation;  // none without a reference
   eval::TrajectoryAlignment alignment = eval::TrajectoryAlignment::None;
-  std::string referenceSource;                 // where the reference came from
-  std::vector<std::filesystem::path> files;    // the other exported files, listed in the page
+  std::string referenceSource;               // where the reference came from
+  std::vector<std::filesystem::path> files;  // the other exported files, listed in the page
 };
 
 // An SVG line plot of `values` against their index (empty values: a "no data" note).
