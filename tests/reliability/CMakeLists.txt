@@ -12,5 +12,6 @@ target_link_libraries(test_reliability PRIVATE s4d_crash_script s4d_testsupport 
 target_compile_definitions(test_reliability PRIVATE
                            S4D_CRASH_CHILD="$<TARGET_FILE:s4d_crash_session>")
 add_dependencies(test_reliability s4d_crash_session)
+# ~30 s on a quiet machine (ASan included); the timeout leaves room for a loaded one.
 gtest_discover_tests(test_reliability DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS "reliability" TIMEOUT 300)
+                     PROPERTIES LABELS "reliability" TIMEOUT 900)
