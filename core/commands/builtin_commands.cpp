@@ -18,6 +18,8 @@ void registerBuiltinCommands() {
   registerPnpCommand();
   registerApeCommand();
   registerRpeCommand();
+  registerDetectCommand();
+  registerBvh2SmplCommand();
   registerEvalCommand();
   registerExportCommand();
   registerSegmentCommand();

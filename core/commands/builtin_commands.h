@@ -12,6 +12,8 @@ void registerCalibrateIntrinsicsCommand();
 void registerPnpCommand();
 void registerApeCommand();
 void registerRpeCommand();
+void registerDetectCommand();
+void registerBvh2SmplCommand();
 void registerEvalCommand();
 void registerExportCommand();
 void registerSegmentCommand();
