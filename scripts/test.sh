@@ -1,12 +1,58 @@
 #!/usr/bin/env bash
-# Sets everything up (Debian packages, build) and runs the whole test suite with ctest.
-# Exits non-zero on any failure. Benchmarks are not run here: see scripts/bench.sh.
+# The README test command. Stages, each with a banner; the script fails as soon as one fails:
+#   1. setup      Debian packages (scripts/setup.sh)
+#   2. build      the Release tree in build/ (scripts/build.sh)
+#   3. tests      ctest in build/
+#   4. sanitize   core + tests with AddressSanitizer and UBSan (-O1 -g) in build-asan/, ctest
+#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 15) each (scripts/fuzz.sh)
+# S4D_SKIP_STAGES="sanitize fuzz" skips stages (for a quick local run; CI runs them all).
+# Benchmarks are not run here: see scripts/bench.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-bash scripts/setup.sh
-bash scripts/build.sh
-echo "test: build done after $(( $(date +%s) - start )) s"
-cd build
-ctest --output-on-failure -j "${S4D_TEST_JOBS:-2}" --timeout 900
-echo "test: all tests passed in $(( $(date +%s) - start )) s (setup and build included)"
+jobs="${S4D_TEST_JOBS:-2}"
+
+# Errors are fatal and reported with a stack: a sanitizer finding fails its test.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0}"
+
+stage_setup() { bash scripts/setup.sh; }
+stage_build() { bash scripts/build.sh; }
+stage_tests() {
+  (cd build && ctest --output-on-failure -j "$jobs" --timeout 900)
+}
+stage_sanitize() {
+  if [ ! -f build-asan/build.ninja ]; then
+    cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" \
+      -DS4D_SANITIZE=ON -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
+      >/tmp/sloper4d-asan-configure.log 2>&1 || { cat /tmp/sloper4d-asan-configure.log >&2; return 1; }
+  fi
+  ninja -C build-asan -j "${S4D_JOBS:-2}"
+  # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
+  # set where the label is set, with the reason. No test carries it today.
+  (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan)
+}
+stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-15}"; }
+
+run_stage() {
+  local name=$1
+  if [[ " ${S4D_SKIP_STAGES:-} " == *" $name "* ]]; then
+    echo "=== test: stage '$name' skipped (S4D_SKIP_STAGES)"
+    return 0
+  fi
+  local t0
+  t0=$(date +%s)
+  echo "================================================================"
+  echo "=== test: stage '$name'"
+  echo "================================================================"
+  if ! "stage_$name"; then
+    echo "=== test: stage '$name' FAILED after $(( $(date +%s) - t0 )) s" >&2
+    exit 1
+  fi
+  echo "=== test: stage '$name' passed in $(( $(date +%s) - t0 )) s ($(( $(date +%s) - start )) s total)"
+}
+
+for stage in setup build tests sanitize fuzz; do run_stage "$stage"; done
+echo "test: all stages passed in $(( $(date +%s) - start )) s (setup and builds included)"
