@@ -60,33 +60,79 @@ std::string implausibility(std::size_t points, const Box& box,
   return {};
 }
 
-// The plane under the body among the lower half of the cropped points, if one stands out.
-std::optional<GroundPlane> groundUnderBody(const PointCloud& frame,
-                                           const std::vector<std::uint32_t>& cropped,
-                                           const Eigen::Vector3d& predicted,
-                                           const HumanSegmentationOptions& o) {
-  PointCloud low;
-  low.xyz.reserve(cropped.size());
-  for (const auto i : cropped)
-    if (frame.xyz[i].z() < predicted.z()) low.xyz.push_back(frame.xyz[i]);
-  if (low.size() < static_cast<std::size_t>(std::max(3, o.groundMinInliers))) return std::nullopt;
+std::vector<Cluster> clusterPoints(const PointCloud& frame, const std::vector<std::uint32_t>& ids,
+                                   double tolerance, const HumanSegmentationOptions& o);
+
+// True when the inliers form a floor-like patch: their largest connected piece is wider than a
+// body part and has depth (a ring of points on a wall is a line; with a slice of the body at
+// the same height it is still two pieces).
+bool isGroundPatch(const PointCloud& frame, const std::vector<std::uint32_t>& inliers,
+                   double tolerance, const HumanSegmentationOptions& o) {
+  HumanSegmentationOptions single = o;
+  single.minClusterSize = 1;
+  single.maxClusterSize = std::max<int>(1, static_cast<int>(inliers.size()));
+  const std::vector<Cluster> pieces = clusterPoints(frame, inliers, tolerance, single);
+  const Cluster* largest = nullptr;
+  for (const auto& c : pieces)
+    if (!largest || c.indices.size() > largest->indices.size()) largest = &c;
+  if (!largest || largest->indices.size() < static_cast<std::size_t>(o.groundMinInliers))
+    return false;
+  if (largest->box.horizontalExtent() < o.minGroundExtent) return false;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto i : largest->indices) {
+    const Eigen::Vector2d d = (frame.xyz[i].cast<double>() - largest->centroid).head<2>();
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(largest->indices.size());
+  const double minor = 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) +
+                                                       4 * cov(0, 1) * cov(0, 1)));
+  return std::sqrt(std::max(0.0, minor)) >= o.minGroundDepthStd;
+}
+
+// Horizontal planes among the lower half of the given points, largest first: the ground under
+// the body and, on stairs, the step tops. A plane must be wider than a body (minGroundExtent)
+// so that a thigh or a foot is never taken for ground.
+std::vector<GroundPlane> groundPlanesUnderBody(const PointCloud& frame,
+                                               std::vector<std::uint32_t> candidates,
+                                               const Eigen::Vector3d& predicted,
+                                               double tolerance,
+                                               const HumanSegmentationOptions& o) {
+  std::vector<GroundPlane> planes;
+  std::erase_if(candidates, [&](std::uint32_t i) { return frame.xyz[i].z() >= predicted.z(); });
   GroundPlaneOptions g;
   g.distanceThreshold = o.groundDistance;
   g.maxTiltDeg = o.groundMaxTiltDeg;
-  g.maxIterations = 200;  // a small region: a horizontal plane is found in a few draws
-  try {
-    NullJobContext job;
-    GroundPlane plane = fitGroundPlane(low, g, job);
-    if (plane.inliers.size() < static_cast<std::size_t>(o.groundMinInliers)) return std::nullopt;
+  g.maxIterations = 200;      // a small region: a horizontal plane is found in a few draws
+  g.maxRansacPoints = 4000;   // dense frames: RANSAC on a thinned sample, inliers over all
+  NullJobContext job;
+  PointCloud low;
+  for (int round = 0; round < o.maxGroundPlanes; ++round) {
+    if (candidates.size() < static_cast<std::size_t>(o.groundMinInliers)) break;
+    low.xyz.clear();
+    for (const auto i : candidates) low.xyz.push_back(frame.xyz[i]);
+    GroundPlane plane;
+    try {
+      plane = fitGroundPlane(low, g, job);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const Error&) {
+      break;  // no further horizontal plane
+    }
+    if (plane.inliers.size() < static_cast<std::size_t>(o.groundMinInliers)) break;
+    std::vector<std::uint32_t> inFrame;
+    inFrame.reserve(plane.inliers.size());
+    for (const auto k : plane.inliers) inFrame.push_back(candidates[k]);
+    if (!isGroundPatch(frame, inFrame, tolerance, o)) break;
+    std::vector<bool> inlier(candidates.size(), false);
+    for (const auto k : plane.inliers) inlier[k] = true;
+    std::vector<std::uint32_t> rest;
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      if (!inlier[k]) rest.push_back(candidates[k]);
+    candidates.swap(rest);
     plane.inliers.clear();  // indices of `low`, not of the frame
-    return plane;
-  } catch (const InvalidArgument&) {
-    return std::nullopt;
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const Error&) {
-    return std::nullopt;  // no horizontal plane: nothing to remove
+    planes.push_back(std::move(plane));
   }
+  return planes;
 }
 
 std::vector<Cluster> clusterPoints(const PointCloud& frame, const std::vector<std::uint32_t>& ids,
@@ -137,6 +183,8 @@ void HumanSegmentationOptions::check() const {
   positive(cropBelow, "cropBelow");
   positive(cropAbove, "cropAbove");
   positive(groundDistance, "groundDistance");
+  positive(minGroundExtent, "minGroundExtent");
+  if (!(minGroundDepthStd >= 0)) throw InvalidArgument("human segmentation: minGroundDepthStd must be >= 0");
   positive(clusterTolerance, "clusterTolerance");
   positive(maxClusterTolerance, "maxClusterTolerance");
   positive(maxCentroidOffset, "maxCentroidOffset");
@@ -150,6 +198,7 @@ void HumanSegmentationOptions::check() const {
     throw InvalidArgument("human segmentation: clusterTolerancePerMetre must be >= 0");
   if (!(attachDistance >= 0) || !std::isfinite(attachDistance))
     throw InvalidArgument("human segmentation: attachDistance must be >= 0");
+  if (maxGroundPlanes < 0) throw InvalidArgument("human segmentation: maxGroundPlanes must be >= 0");
   if (groundMinInliers < 3) throw InvalidArgument("human segmentation: groundMinInliers must be >= 3");
   if (minClusterSize < 1 || maxClusterSize < minClusterSize)
     throw InvalidArgument("human segmentation: need 1 <= minClusterSize <= maxClusterSize");
@@ -212,23 +261,28 @@ HumanSegment segmentHuman(const PointCloud& frame, const Eigen::Vector3d& predic
   // Remove the ground under the body (and anything below it).
   std::vector<std::uint32_t> above;
   above.reserve(cropped.size());
-  if (const auto plane = groundUnderBody(frame, cropped, predicted, o)) {
-    for (const auto i : cropped)
-      if (plane->signedDistance(frame.xyz[i].cast<double>()) > o.groundClearance)
-        above.push_back(i);
-    // Height of the plane under the prediction: n.p + d = 0 solved for z.
-    result.groundHeight =
-        -(plane->normal.x() * predicted.x() + plane->normal.y() * predicted.y() + plane->offset) /
-        plane->normal.z();
-  } else {
-    above = cropped;
-  }
-  result.groundPoints = cropped.size() - above.size();
-
   double tolerance = o.clusterTolerance;
   if (sensorPosition)
     tolerance += o.clusterTolerancePerMetre * (predicted - *sensorPosition).norm();
   tolerance = std::min(tolerance, o.maxClusterTolerance);
+  const std::vector<GroundPlane> planes =
+      groundPlanesUnderBody(frame, cropped, predicted, tolerance, o);
+  for (const auto i : cropped) {
+    const Eigen::Vector3d p = frame.xyz[i].cast<double>();
+    const bool ground = std::any_of(planes.begin(), planes.end(), [&](const GroundPlane& g) {
+      return std::abs(g.signedDistance(p)) <= o.groundClearance;
+    });
+    if (!ground) above.push_back(i);
+  }
+  // Height of the main plane under the prediction: n.p + d = 0 solved for z.
+  if (!planes.empty()) {
+    const GroundPlane& g = planes.front();
+    result.groundHeight =
+        -(g.normal.x() * predicted.x() + g.normal.y() * predicted.y() + g.offset) / g.normal.z();
+  }
+  result.groundPlanes = planes.size();
+  result.groundPoints = cropped.size() - above.size();
+
   std::vector<Cluster> clusters = clusterPoints(frame, above, tolerance, o);
   result.clusters = clusters.size();
   if (clusters.empty()) {

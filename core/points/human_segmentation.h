@@ -21,12 +21,19 @@ struct HumanSegmentationOptions {
   double cropRadius = 1.2;
   double cropBelow = 1.6;
   double cropAbove = 1.4;
-  // Ground: RANSAC band of the plane under the body; points closer than groundClearance above
-  // it (or below it) are ground. Fewer than groundMinInliers inliers: no ground removed.
+  // Ground: up to maxGroundPlanes near-horizontal RANSAC planes among the points below the
+  // prediction (the ground; on stairs the step tops), each with at least groundMinInliers
+  // inliers in one connected patch wider than minGroundExtent (wider than a body part) and
+  // with depth (standard deviation across its long side >= minGroundDepthStd: a ring on a wall
+  // is a line). Points within groundClearance of a plane are ground; the clearance covers half
+  // a stair riser.
   double groundDistance = 0.05;
-  double groundClearance = 0.06;
+  double groundClearance = 0.08;
   double groundMaxTiltDeg = 25.0;
   int groundMinInliers = 30;
+  int maxGroundPlanes = 4;
+  double minGroundExtent = 1.0;
+  double minGroundDepthStd = 0.05;
   // Euclidean clustering: neighbours closer than the tolerance join a cluster. The tolerance
   // grows with the range from the sensor (sparser rings far away) when the sensor is known.
   double clusterTolerance = 0.12;           // metres, at any range
@@ -40,7 +47,7 @@ struct HumanSegmentationOptions {
   // The chosen cluster's centroid must be within this horizontal distance of the prediction.
   double maxCentroidOffset = 0.9;
   // Validity of the result.
-  int minPoints = 15;
+  int minPoints = 10;
   double minHeight = 0.3;         // metres, vertical extent of the points
   double maxHeight = 2.3;
   double maxHorizontalExtent = 1.6;  // metres, largest horizontal side of the box
@@ -57,7 +64,8 @@ struct HumanSegment {
   std::size_t croppedPoints = 0;
   std::size_t groundPoints = 0;
   std::size_t clusters = 0;
-  std::optional<double> groundHeight;  // plane height under the prediction, when found
+  std::size_t groundPlanes = 0;
+  std::optional<double> groundHeight;  // main plane's height under the prediction, when found
 };
 
 // Segments the performer near predictedPosition (about the pelvis). `sensorPosition`, when

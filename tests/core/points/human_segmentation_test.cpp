@@ -39,7 +39,7 @@ void boxSurface(Scene& s, Eigen::Vector3d lo, Eigen::Vector3d hi, double step,
 }
 
 // Floor z = slope * x (+ noise), a wall at x = 1.0, the person at the origin (0.4 x 0.3 x 1.6
-// from 0.1 m up: the feet are not sampled so that ground removal cannot take person points),
+// from 0.15 m up: the feet are not sampled so that ground removal cannot take person points),
 // a 1 m high box at (0.8, -0.7).
 Scene room(double slope = 0.0, unsigned seed = 1) {
   Scene s;
@@ -49,7 +49,7 @@ Scene room(double slope = 0.0, unsigned seed = 1) {
     for (double y = -3; y <= 3; y += 0.05) add(s, x, y, slope * x + noise(rng));
   for (double y = -3; y <= 3; y += 0.05)
     for (double z = 0.0; z <= 3.0; z += 0.05) add(s, 1.0, y, slope * 1.0 + z);
-  const double base = 0.1;
+  const double base = 0.15;
   boxSurface(s, {-0.2, -0.15, base}, {0.2, 0.15, base + 1.6}, 0.04, &s.person);
   boxSurface(s, {0.55, -0.95, slope * 0.8 + 0.1}, {0.75, -0.45, slope * 0.8 + 1.0}, 0.05, &s.other);
   return s;
@@ -177,6 +177,34 @@ TEST(HumanSegmentation, BadOptionsAndPredictionsAreRefused) {
   EXPECT_THROW(segmentHuman(s.cloud, {std::nan(""), 0, 1}), InvalidArgument);
   EXPECT_THROW(segmentHuman(s.cloud, {0, 0, 1}, {}, Eigen::Vector3d(0, 0, INFINITY)),
                InvalidArgument);
+}
+
+}  // namespace
+}  // namespace s4d::points
+
+namespace s4d::points {
+namespace {
+
+// Degenerate inputs (duplicates, collinear rows, a few points) must give a result, not a crash:
+// RANSAC on collinear samples is where PCL gets fragile.
+TEST(HumanSegmentation, DegenerateCloudsNeverCrash) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
+  for (int trial = 0; trial < 300; ++trial) {
+    PointCloud c;
+    const int kind = trial % 5;
+    const int n = 1 + int(rng() % 200);
+    for (int k = 0; k < n; ++k) {
+      if (kind == 0) c.xyz.emplace_back(0.5f, 0.5f, 0.2f);              // one point repeated
+      if (kind == 1) c.xyz.emplace_back(u(rng), 0.3f, 0.1f);             // a horizontal line
+      if (kind == 2) c.xyz.emplace_back(u(rng), u(rng), 0.0f);           // a floor only
+      if (kind == 3) c.xyz.emplace_back(0.2f, 0.1f, 0.5f + 0.01f * k);   // a vertical line
+      if (kind == 4) c.xyz.emplace_back(u(rng), u(rng), std::abs(u(rng)));  // random
+    }
+    const HumanSegment h = segmentHuman(c, {0, 0, 0.9});
+    EXPECT_EQ(h.valid, h.reason.empty());
+    for (const auto i : h.indices) ASSERT_LT(i, c.size());
+  }
 }
 
 }  // namespace

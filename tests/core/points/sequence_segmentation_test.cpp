@@ -55,6 +55,20 @@ void print(const char* tag, const Capture& c) {
       tag, c.result.frames.size(), truthFrames, c.result.validFrames, c.score.precision,
       c.score.recall, c.score.truePositives, c.score.falsePositives, c.score.falseNegatives,
       1000 * c.seconds / std::max<std::size_t>(1, c.result.frames.size()));
+  if (std::getenv("S4D_SEGMENT_VERBOSE")) {  // one line per frame, for tuning by hand
+    for (std::size_t i = 0; i < c.result.frames.size(); ++i) {
+      const SegmentedFrame& f = c.result.frames[i];
+      const HumanPointsFrameScore& s = c.score.perFrame[i];
+      std::printf("  %3zu %-8s pred (%6.2f %6.2f %5.2f) got (%6.2f %6.2f %5.2f) ground %5.2f %s tp %3zu "
+                  "fp %3zu fn %3zu crop %zu clusters %zu %s\n",
+                  i, predictionSourceName(f.source), f.predicted.x(), f.predicted.y(),
+                  f.predicted.z(), f.segment.centroid.x(), f.segment.centroid.y(),
+                  f.segment.centroid.z(), f.segment.groundHeight.value_or(NAN),
+                  f.segment.valid ? "ok " : "BAD", s.truePositives, s.falsePositives,
+                  s.falseNegatives, f.segment.croppedPoints, f.segment.clusters,
+                  f.segment.reason.c_str());
+    }
+  }
   for (const auto& w : worstFrames(c.score, 3))
     std::printf("  worst frame %lld: precision %.3f recall %.3f (tp %zu fp %zu fn %zu) %s\n",
                 (long long)w.frameId, w.precision, w.recall, w.truePositives, w.falsePositives,
@@ -239,9 +253,11 @@ TEST(SequenceSegmentationMeasure, DISABLED_ThreeSeeds) {
   test::TempDir tmp("segment3");
   const double seconds = std::getenv("S4D_SEGMENT_SECONDS") ? std::atof(std::getenv("S4D_SEGMENT_SECONDS")) : 20.0;
   const bool full = std::getenv("S4D_SEGMENT_FULL") != nullptr;  // 128 x 1024 LiDAR
+  const int onlySeed = std::getenv("S4D_SEGMENT_SEED") ? std::atoi(std::getenv("S4D_SEGMENT_SEED")) : 0;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
-    synth::SynthOptions o = full ? synth::SynthOptions{} : synth::lightSynthOptions(seconds);
-    o.seconds = seconds;
+    if (onlySeed && seed != std::uint64_t(onlySeed)) continue;
+    synth::SynthOptions o = synth::lightSynthOptions(seconds);
+    if (full) o.lidarBeams = 128, o.lidarColumns = 1024;
     o.seed = seed;
     o.sequenceName = "seq00" + std::to_string(seed) + "_synth";
     const Capture c = segmentCapture(o, tmp.path() / o.sequenceName);
