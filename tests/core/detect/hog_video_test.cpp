@@ -204,5 +204,43 @@ TEST_F(HogSynthetic, FindsThePerformerAgainstTheTrueBoxes) {
   EXPECT_GT(s.truePositives, 0);
 }
 
+// The light test settings (320 x 180): the performer is 40..60 px tall, below the HOG
+// window; upscaling the frames makes it detectable.
+TEST(HogLightSynthetic, ThePerformerNeedsUpscalingAtTheLightResolution) {
+  test::TempDir dir("detect_light");
+  NullJobContext job;
+  synth::generateCapture(synth::lightSynthOptions(6), dir.path(), job);
+  const NpyArray boxes = NpzReader(dir / "ground_truth/video_truth.npz").read("boxes");
+  const std::vector<double> b = boxes.toDoubles();
+  std::vector<std::vector<Box2d>> truth(boxes.dim(0));
+  for (std::size_t f = 0; f < truth.size(); ++f)
+    if (!std::isnan(b[4 * f]))
+      truth[f].push_back({b[4 * f], b[4 * f + 1], b[4 * f + 2], b[4 * f + 3]});
+  fs::path video;
+  for (const auto& e : fs::directory_iterator(dir / "rgb_data"))
+    if (e.path().extension() == ".MP4" || e.path().extension() == ".mp4") video = e.path();
+  VideoDetectionOptions v;
+  v.stride = 3;
+  v.lastFrame = 44;
+  DetectionScoringOptions scoring;
+  for (int f = 0; f <= 44; ++f) scoring.frames.push_back(f);
+  double recall[2];
+  const double scales[2] = {1.0, 3.0};
+  for (int i = 0; i < 2; ++i) {
+    VideoReader reader(video);
+    HogDetectorOptions o;
+    o.imageScale = scales[i];
+    HogPersonDetector hog(o);
+    const VideoDetectionResult r = detectPeopleInVideo(reader, hog, v);
+    const DetectionScore s = scoreDetections(r.detections, truth, scoring);
+    recall[i] = s.recall();
+    std::cout << "[ measured ] light 320x180, image scale " << scales[i] << ": recall "
+              << s.recall() << " precision " << s.precision() << ", " << r.framesPerSecond()
+              << " frames/s at stride 3\n";
+  }
+  EXPECT_LT(recall[0], 0.2);
+  EXPECT_GT(recall[1], 0.5);
+}
+
 }  // namespace
 }  // namespace s4d::detect
