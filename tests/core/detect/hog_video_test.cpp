@@ -201,7 +201,9 @@ TEST_F(HogSynthetic, FindsThePerformerAgainstTheTrueBoxes) {
             << " px tall: recall " << s.recall() << " precision " << s.precision() << " (TP "
             << s.truePositives << " FP " << s.falsePositives << " FN " << s.falseNegatives << "), "
             << r.framesPerSecond() << " frames/s at stride 3\n";
-  EXPECT_GT(s.truePositives, 0);
+  // Measured: recall 1.0, precision 0.98 (4 false boxes on 170 frames).
+  EXPECT_GT(s.recall(), 0.9);
+  EXPECT_GT(s.precision(), 0.85);
 }
 
 // The light test settings (320 x 180): the performer is 40..60 px tall, below the HOG
