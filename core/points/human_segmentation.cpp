@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -60,30 +61,60 @@ std::string implausibility(std::size_t points, const Box& box,
   return {};
 }
 
-std::vector<Cluster> clusterPoints(const PointCloud& frame, const std::vector<std::uint32_t>& ids,
-                                   double tolerance, const HumanSegmentationOptions& o);
-
-// True when the inliers form a floor-like patch: their largest connected piece is wider than a
-// body part and has depth (a ring of points on a wall is a line; with a slice of the body at
-// the same height it is still two pieces).
+// True when the inliers form a floor-like patch: their largest connected piece (8-connected
+// cells of the tolerance's size) is wider than a body part and has depth (a ring of points on
+// a wall is a line; with a slice of the body at the same height it is still two pieces).
 bool isGroundPatch(const PointCloud& frame, const std::vector<std::uint32_t>& inliers,
                    double tolerance, const HumanSegmentationOptions& o) {
-  HumanSegmentationOptions single = o;
-  single.minClusterSize = 1;
-  single.maxClusterSize = std::max<int>(1, static_cast<int>(inliers.size()));
-  const std::vector<Cluster> pieces = clusterPoints(frame, inliers, tolerance, single);
-  const Cluster* largest = nullptr;
-  for (const auto& c : pieces)
-    if (!largest || c.indices.size() > largest->indices.size()) largest = &c;
-  if (!largest || largest->indices.size() < static_cast<std::size_t>(o.groundMinInliers))
-    return false;
-  if (largest->box.horizontalExtent() < o.minGroundExtent) return false;
+  // Cells keyed by their integer coordinates; a grid flood fill is linear in the points.
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  auto key = [](std::int64_t cx, std::int64_t cy) {
+    return (static_cast<std::uint64_t>(cx + (1 << 30)) << 32) |
+           static_cast<std::uint64_t>(cy + (1 << 30));
+  };
+  for (const auto i : inliers) {
+    const Eigen::Vector3f& p = frame.xyz[i];
+    cells[key(std::llround(std::floor(p.x() / tolerance)), std::llround(std::floor(p.y() / tolerance)))]
+        .push_back(i);
+  }
+  std::unordered_map<std::uint64_t, bool> seen;
+  std::vector<std::uint32_t> best, piece;
+  std::vector<std::uint64_t> stack;
+  for (const auto& [start, unused] : cells) {
+    if (seen[start]) continue;
+    piece.clear();
+    stack.assign(1, start);
+    seen[start] = true;
+    while (!stack.empty()) {
+      const std::uint64_t k = stack.back();
+      stack.pop_back();
+      const auto& pts = cells[k];
+      piece.insert(piece.end(), pts.begin(), pts.end());
+      const std::int64_t cx = static_cast<std::int64_t>(k >> 32) - (1 << 30);
+      const std::int64_t cy = static_cast<std::int64_t>(k & 0xffffffffu) - (1 << 30);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const std::uint64_t n = key(cx + dx, cy + dy);
+          if (cells.count(n) && !seen[n]) seen[n] = true, stack.push_back(n);
+        }
+    }
+    if (piece.size() > best.size()) best.swap(piece);
+  }
+  if (best.size() < static_cast<std::size_t>(o.groundMinInliers)) return false;
+  Box box;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto i : best) {
+    box.add(frame.xyz[i].cast<double>());
+    mean += frame.xyz[i].head<2>().cast<double>();
+  }
+  if (box.horizontalExtent() < o.minGroundExtent) return false;
+  mean /= static_cast<double>(best.size());
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto i : largest->indices) {
-    const Eigen::Vector2d d = (frame.xyz[i].cast<double>() - largest->centroid).head<2>();
+  for (const auto i : best) {
+    const Eigen::Vector2d d = frame.xyz[i].head<2>().cast<double>() - mean;
     cov += d * d.transpose();
   }
-  cov /= static_cast<double>(largest->indices.size());
+  cov /= static_cast<double>(best.size());
   const double minor = 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) +
                                                        4 * cov(0, 1) * cov(0, 1)));
   return std::sqrt(std::max(0.0, minor)) >= o.minGroundDepthStd;
