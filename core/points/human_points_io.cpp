@@ -87,8 +87,8 @@ void writeHumanPoints(const std::filesystem::path& path,
                       const std::vector<HumanPointsFrame>& frames) {
   nlohmann::json j = nlohmann::json::array();
   for (const HumanPointsFrame& f : frames) {
-    nlohmann::json e = {{"frame_id", f.frameId}, {"pcd", f.pcd}, {"indices", f.indices},
-                        {"valid", f.valid}};
+    nlohmann::json e = {
+        {"frame_id", f.frameId}, {"pcd", f.pcd}, {"indices", f.indices}, {"valid", f.valid}};
     if (!f.reason.empty()) e["reason"] = f.reason;
     if (!f.added.empty()) {
       nlohmann::json a = nlohmann::json::array();

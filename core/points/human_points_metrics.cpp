@@ -6,7 +6,9 @@
 namespace s4d::points {
 namespace {
 
-double ratio(std::size_t num, std::size_t den) { return den ? double(num) / double(den) : 1.0; }
+double ratio(std::size_t num, std::size_t den) {
+  return den ? double(num) / double(den) : 1.0;
+}
 
 double f1(const HumanPointsFrameScore& s) {
   const double d = 2.0 * s.truePositives + s.falsePositives + s.falseNegatives;

@@ -46,8 +46,7 @@ double horizontalDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 // The reason a point set of this size and box cannot be the performer, or empty.
-std::string implausibility(std::size_t points, const Box& box,
-                           const HumanSegmentationOptions& o) {
+std::string implausibility(std::size_t points, const Box& box, const HumanSegmentationOptions& o) {
   if (points < static_cast<std::size_t>(o.minPoints))
     return "only " + std::to_string(points) + " points (at least " + std::to_string(o.minPoints) +
            " needed)";
@@ -74,7 +73,8 @@ bool isGroundPatch(const PointCloud& frame, const std::vector<std::uint32_t>& in
   };
   for (const auto i : inliers) {
     const Eigen::Vector3f& p = frame.xyz[i];
-    cells[key(std::llround(std::floor(p.x() / tolerance)), std::llround(std::floor(p.y() / tolerance)))]
+    cells[key(std::llround(std::floor(p.x() / tolerance)),
+              std::llround(std::floor(p.y() / tolerance)))]
         .push_back(i);
   }
   std::unordered_map<std::uint64_t, bool> seen;
@@ -115,8 +115,9 @@ bool isGroundPatch(const PointCloud& frame, const std::vector<std::uint32_t>& in
     cov += d * d.transpose();
   }
   cov /= static_cast<double>(best.size());
-  const double minor = 0.5 * (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) +
-                                                       4 * cov(0, 1) * cov(0, 1)));
+  const double minor =
+      0.5 *
+      (cov.trace() - std::sqrt(std::pow(cov(0, 0) - cov(1, 1), 2) + 4 * cov(0, 1) * cov(0, 1)));
   return std::sqrt(std::max(0.0, minor)) >= o.minGroundDepthStd;
 }
 
@@ -125,16 +126,15 @@ bool isGroundPatch(const PointCloud& frame, const std::vector<std::uint32_t>& in
 // so that a thigh or a foot is never taken for ground.
 std::vector<GroundPlane> groundPlanesUnderBody(const PointCloud& frame,
                                                std::vector<std::uint32_t> candidates,
-                                               const Eigen::Vector3d& predicted,
-                                               double tolerance,
+                                               const Eigen::Vector3d& predicted, double tolerance,
                                                const HumanSegmentationOptions& o) {
   std::vector<GroundPlane> planes;
   std::erase_if(candidates, [&](std::uint32_t i) { return frame.xyz[i].z() >= predicted.z(); });
   GroundPlaneOptions g;
   g.distanceThreshold = o.groundDistance;
   g.maxTiltDeg = o.groundMaxTiltDeg;
-  g.maxIterations = 200;      // a small region: a horizontal plane is found in a few draws
-  g.maxRansacPoints = 4000;   // dense frames: RANSAC on a thinned sample, inliers over all
+  g.maxIterations = 200;     // a small region: a horizontal plane is found in a few draws
+  g.maxRansacPoints = 4000;  // dense frames: RANSAC on a thinned sample, inliers over all
   NullJobContext job;
   PointCloud low;
   for (int round = 0; round < o.maxGroundPlanes; ++round) {
@@ -215,7 +215,8 @@ void HumanSegmentationOptions::check() const {
   positive(cropAbove, "cropAbove");
   positive(groundDistance, "groundDistance");
   positive(minGroundExtent, "minGroundExtent");
-  if (!(minGroundDepthStd >= 0)) throw InvalidArgument("human segmentation: minGroundDepthStd must be >= 0");
+  if (!(minGroundDepthStd >= 0))
+    throw InvalidArgument("human segmentation: minGroundDepthStd must be >= 0");
   positive(clusterTolerance, "clusterTolerance");
   positive(maxClusterTolerance, "maxClusterTolerance");
   positive(maxCentroidOffset, "maxCentroidOffset");
@@ -229,8 +230,10 @@ void HumanSegmentationOptions::check() const {
     throw InvalidArgument("human segmentation: clusterTolerancePerMetre must be >= 0");
   if (!(attachDistance >= 0) || !std::isfinite(attachDistance))
     throw InvalidArgument("human segmentation: attachDistance must be >= 0");
-  if (maxGroundPlanes < 0) throw InvalidArgument("human segmentation: maxGroundPlanes must be >= 0");
-  if (groundMinInliers < 3) throw InvalidArgument("human segmentation: groundMinInliers must be >= 3");
+  if (maxGroundPlanes < 0)
+    throw InvalidArgument("human segmentation: maxGroundPlanes must be >= 0");
+  if (groundMinInliers < 3)
+    throw InvalidArgument("human segmentation: groundMinInliers must be >= 3");
   if (minClusterSize < 1 || maxClusterSize < minClusterSize)
     throw InvalidArgument("human segmentation: need 1 <= minClusterSize <= maxClusterSize");
   if (minPoints < 1) throw InvalidArgument("human segmentation: minPoints must be >= 1");
@@ -257,8 +260,8 @@ void evaluateHumanSegment(const PointCloud& frame, const HumanSegmentationOption
     add(frame.xyz[i]);
   }
   for (const auto& q : segment.added) add(q);
-  segment.centroid = count ? Eigen::Vector3d(sum / static_cast<double>(count))
-                           : Eigen::Vector3d::Zero();
+  segment.centroid =
+      count ? Eigen::Vector3d(sum / static_cast<double>(count)) : Eigen::Vector3d::Zero();
   segment.reason = count ? implausibility(count, box, options) : "no points";
   segment.valid = segment.reason.empty();
 }
@@ -333,8 +336,8 @@ HumanSegment segmentHuman(const PointCloud& frame, const Eigen::Vector3d& predic
     if (best < 0 || d < bestDist) best = k, bestDist = d;
   }
   if (best < 0 && nearest < 0) {
-    result.reason = "no cluster within " + std::to_string(o.maxCentroidOffset) +
-                    " m of the prediction";
+    result.reason =
+        "no cluster within " + std::to_string(o.maxCentroidOffset) + " m of the prediction";
     return result;
   }
   const int chosen = best >= 0 ? best : nearest;

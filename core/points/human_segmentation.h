@@ -48,7 +48,7 @@ struct HumanSegmentationOptions {
   double maxCentroidOffset = 0.9;
   // Validity of the result.
   int minPoints = 10;
-  double minHeight = 0.3;         // metres, vertical extent of the points
+  double minHeight = 0.3;  // metres, vertical extent of the points
   double maxHeight = 2.3;
   double maxHorizontalExtent = 1.6;  // metres, largest horizontal side of the box
   void check() const;                // throws InvalidArgument naming the field

@@ -39,10 +39,14 @@ void SequenceSegmentationOptions::check() const {
 
 const char* predictionSourceName(PredictionSource s) {
   switch (s) {
-    case PredictionSource::Tracked: return "tracked";
-    case PredictionSource::Imu: return "imu";
-    case PredictionSource::Initial: return "initial";
-    case PredictionSource::None: break;
+    case PredictionSource::Tracked:
+      return "tracked";
+    case PredictionSource::Imu:
+      return "imu";
+    case PredictionSource::Initial:
+      return "initial";
+    case PredictionSource::None:
+      break;
   }
   return "none";
 }
@@ -68,7 +72,8 @@ SequenceSegmentation segmentSequence(const LidarFrameFolder& folder, const Segme
   options.check();
   SequenceSegmentation out;
   const auto count = static_cast<std::int64_t>(folder.size());
-  const std::int64_t last = options.lastFrame < 0 ? count - 1 : std::min(options.lastFrame, count - 1);
+  const std::int64_t last =
+      options.lastFrame < 0 ? count - 1 : std::min(options.lastFrame, count - 1);
   if (options.firstFrame > last) return out;
   out.frames.reserve(static_cast<std::size_t>(last - options.firstFrame + 1));
   auto at = [](const std::vector<std::optional<Eigen::Vector3d>>& v, std::int64_t i) {

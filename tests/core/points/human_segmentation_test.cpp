@@ -32,7 +32,8 @@ void boxSurface(Scene& s, Eigen::Vector3d lo, Eigen::Vector3d hi, double step,
   };
   for (double z = lo.z(); z <= hi.z() + 1e-9; z += step) {
     for (double x = lo.x(); x <= hi.x() + 1e-9; x += step) put(x, lo.y(), z), put(x, hi.y(), z);
-    for (double y = lo.y() + step; y < hi.y() - 1e-9; y += step) put(lo.x(), y, z), put(hi.x(), y, z);
+    for (double y = lo.y() + step; y < hi.y() - 1e-9; y += step)
+      put(lo.x(), y, z), put(hi.x(), y, z);
   }
   for (double x = lo.x() + step; x < hi.x() - 1e-9; x += step)
     for (double y = lo.y() + step; y < hi.y() - 1e-9; y += step) put(x, y, hi.z());
@@ -195,10 +196,10 @@ TEST(HumanSegmentation, DegenerateCloudsNeverCrash) {
     const int kind = trial % 5;
     const int n = 1 + int(rng() % 200);
     for (int k = 0; k < n; ++k) {
-      if (kind == 0) c.xyz.emplace_back(0.5f, 0.5f, 0.2f);              // one point repeated
-      if (kind == 1) c.xyz.emplace_back(u(rng), 0.3f, 0.1f);             // a horizontal line
-      if (kind == 2) c.xyz.emplace_back(u(rng), u(rng), 0.0f);           // a floor only
-      if (kind == 3) c.xyz.emplace_back(0.2f, 0.1f, 0.5f + 0.01f * k);   // a vertical line
+      if (kind == 0) c.xyz.emplace_back(0.5f, 0.5f, 0.2f);                  // one point repeated
+      if (kind == 1) c.xyz.emplace_back(u(rng), 0.3f, 0.1f);                // a horizontal line
+      if (kind == 2) c.xyz.emplace_back(u(rng), u(rng), 0.0f);              // a floor only
+      if (kind == 3) c.xyz.emplace_back(0.2f, 0.1f, 0.5f + 0.01f * k);      // a vertical line
       if (kind == 4) c.xyz.emplace_back(u(rng), u(rng), std::abs(u(rng)));  // random
     }
     const HumanSegment h = segmentHuman(c, {0, 0, 0.9});

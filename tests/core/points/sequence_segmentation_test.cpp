@@ -59,14 +59,14 @@ void print(const char* tag, const Capture& c) {
     for (std::size_t i = 0; i < c.result.frames.size(); ++i) {
       const SegmentedFrame& f = c.result.frames[i];
       const HumanPointsFrameScore& s = c.score.perFrame[i];
-      std::printf("  %3zu %-8s pred (%6.2f %6.2f %5.2f) got (%6.2f %6.2f %5.2f) ground %5.2f %s tp %3zu "
-                  "fp %3zu fn %3zu crop %zu clusters %zu %s\n",
-                  i, predictionSourceName(f.source), f.predicted.x(), f.predicted.y(),
-                  f.predicted.z(), f.segment.centroid.x(), f.segment.centroid.y(),
-                  f.segment.centroid.z(), f.segment.groundHeight.value_or(NAN),
-                  f.segment.valid ? "ok " : "BAD", s.truePositives, s.falsePositives,
-                  s.falseNegatives, f.segment.croppedPoints, f.segment.clusters,
-                  f.segment.reason.c_str());
+      std::printf(
+          "  %3zu %-8s pred (%6.2f %6.2f %5.2f) got (%6.2f %6.2f %5.2f) ground %5.2f %s tp %3zu "
+          "fp %3zu fn %3zu crop %zu clusters %zu %s\n",
+          i, predictionSourceName(f.source), f.predicted.x(), f.predicted.y(), f.predicted.z(),
+          f.segment.centroid.x(), f.segment.centroid.y(), f.segment.centroid.z(),
+          f.segment.groundHeight.value_or(NAN), f.segment.valid ? "ok " : "BAD", s.truePositives,
+          s.falsePositives, s.falseNegatives, f.segment.croppedPoints, f.segment.clusters,
+          f.segment.reason.c_str());
     }
   }
   for (const auto& w : worstFrames(c.score, 3))
@@ -133,13 +133,14 @@ TEST_F(GeneratedSequence, PythonReadsTheFile) {
   const fs::path path = capture_->dir / "for_python.json";
   writeHumanPoints(path, capture_->result.asFileFrames());
   std::size_t total = 0, valid = 0;
-  for (const auto& f : capture_->result.frames) total += f.segment.indices.size(), valid += f.segment.valid;
+  for (const auto& f : capture_->result.frames)
+    total += f.segment.indices.size(), valid += f.segment.valid;
   const auto r = test::runPython("import json\nd = json.load(open('" + path.string() +
                                  "'))\nprint(len(d), sum(len(e['indices']) for e in d), "
                                  "sum(e['valid'] for e in d))\n");
   ASSERT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_EQ(r.output, std::to_string(capture_->result.frames.size()) + " " +
-                          std::to_string(total) + " " + std::to_string(valid) + "\n");
+  EXPECT_EQ(r.output, std::to_string(capture_->result.frames.size()) + " " + std::to_string(total) +
+                          " " + std::to_string(valid) + "\n");
 }
 
 TEST_F(GeneratedSequence, CancelStopsTheRun) {
@@ -209,9 +210,9 @@ TEST(HumanPointEdits, RemovedAddedAndInvalid) {
   EXPECT_NE(inv.reason.find("annotator"), std::string::npos);
   EXPECT_TRUE(applyHumanPointEdits(s, R"({"invalid": false})").valid);
   EXPECT_EQ(applyHumanPointEdits(s, "{}").indices, s.indices);
-  for (const char* bad : {"[", "[]", R"({"removed": 3})", R"({"removed": [-1]})",
-                          R"({"added": [[1, 2]]})", R"({"added": [["a", 2, 3]]})",
-                          R"({"invalid": 1})"}) {
+  for (const char* bad :
+       {"[", "[]", R"({"removed": 3})", R"({"removed": [-1]})", R"({"added": [[1, 2]]})",
+        R"({"added": [["a", 2, 3]]})", R"({"invalid": 1})"}) {
     try {
       applyHumanPointEdits(s, bad, "project frame 12");
       ADD_FAILURE() << "no error for " << bad;
@@ -251,9 +252,11 @@ TEST(HumanPointsScore, MicroAveragedOverFrames) {
 // Measurement on three seeds and longer captures (run by hand: --gtest_also_run_disabled_tests).
 TEST(SequenceSegmentationMeasure, DISABLED_ThreeSeeds) {
   test::TempDir tmp("segment3");
-  const double seconds = std::getenv("S4D_SEGMENT_SECONDS") ? std::atof(std::getenv("S4D_SEGMENT_SECONDS")) : 20.0;
+  const double seconds =
+      std::getenv("S4D_SEGMENT_SECONDS") ? std::atof(std::getenv("S4D_SEGMENT_SECONDS")) : 20.0;
   const bool full = std::getenv("S4D_SEGMENT_FULL") != nullptr;  // 128 x 1024 LiDAR
-  const int onlySeed = std::getenv("S4D_SEGMENT_SEED") ? std::atoi(std::getenv("S4D_SEGMENT_SEED")) : 0;
+  const int onlySeed =
+      std::getenv("S4D_SEGMENT_SEED") ? std::atoi(std::getenv("S4D_SEGMENT_SEED")) : 0;
   for (const std::uint64_t seed : {1u, 2u, 3u}) {
     if (onlySeed && seed != std::uint64_t(onlySeed)) continue;
     synth::SynthOptions o = synth::lightSynthOptions(seconds);
