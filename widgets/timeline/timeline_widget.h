@@ -5,6 +5,7 @@
 // which frame that is.
 
 #include <QWidget>
+#include <optional>
 #include <vector>
 
 #include "widgets/timeline/timeline_lane.h"
@@ -31,6 +32,15 @@ class TimelineWidget : public QWidget {
 
   int selectedLane() const { return selectedLane_; }
   void setSelectedLane(int lane);
+  int laneIndex(const QString& id) const;  // -1 when no lane has that id
+
+  // The next (direction > 0) or previous item of a lane strictly after / before `time`:
+  // instants, and the begin and end of spans (keyframes, peaks, segments, track ends).
+  std::optional<double> adjacentItemTime(int lane, double time, int direction) const;
+
+  // Shaded range played in a loop; begin > end clears it.
+  void setLoopRange(double begin, double end);
+  bool hasLoopRange() const { return loopBegin_ <= loopEnd_; }
 
   // Pixel <-> time mapping inside the lane area (public for tests).
   double timeAtX(double x) const;
@@ -41,6 +51,9 @@ class TimelineWidget : public QWidget {
  signals:
   void scrubbed(double time);
   void selectedLaneChanged(int lane);
+  // An instant of a draggable lane was dragged to a new time (persisting it is the owner's job).
+  void instantDragged(const QString& laneId, int index, double newTime);
+  void visibleRangeChanged(double begin, double end);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -52,7 +65,10 @@ class TimelineWidget : public QWidget {
  private:
   int laneAtY(double y) const;
   void clampView();
+  void viewChanged();
   double laneTop(int lane) const;
+  double laneHeight(int lane) const;
+  int instantNear(int lane, double x) const;  // index of an instant within a few pixels, or -1
   void paintRuler(class QPainter& p);
   void paintLane(class QPainter& p, int lane);
 
@@ -64,6 +80,9 @@ class TimelineWidget : public QWidget {
   bool scrubbing_ = false;
   bool panning_ = false;
   double panAnchorX_ = 0;
+  double loopBegin_ = 0, loopEnd_ = -1;
+  int dragLane_ = -1, dragIndex_ = -1;
+  double dragTime_ = 0;
 };
 
 }  // namespace s4d::ui

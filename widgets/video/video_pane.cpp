@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "widgets/video/overlay_painter.h"
+
 namespace s4d::ui {
 
 VideoPane::VideoPane(QWidget* parent) : QWidget(parent) {
@@ -21,6 +23,11 @@ void VideoPane::setFrame(int index, QImage image) {
   image_ = std::move(image);
   message_.clear();
   if (sizeChanged) fit();
+  update();
+}
+
+void VideoPane::setOverlay(std::shared_ptr<const overlay::FrameOverlay> overlay) {
+  overlay_ = std::move(overlay);
   update();
 }
 
@@ -61,9 +68,32 @@ void VideoPane::paintEvent(QPaintEvent*) {
   p.fillRect(rect(), QColor(18, 18, 20));
   if (!image_.isNull()) {
     p.setRenderHint(QPainter::SmoothPixmapTransform, zoom_ < 2.0);
-    p.drawImage(imageRect(), image_);
+    const QRectF r = imageRect();
+    p.drawImage(r, image_);
+    if (overlayShown()) {
+      p.save();
+      p.setClipRect(r);
+      p.translate(r.topLeft());
+      const double scale = r.width() / image_.width();
+      p.scale(scale, scale);
+      OverlayPaintOptions options;
+      options.pixelScale = scale;
+      paintOverlay(p, *overlay_, options);
+      p.restore();
+    }
     p.setPen(QColor(230, 230, 230));
-    p.drawText(QRectF(6, 4, 200, 18), Qt::AlignLeft, tr("frame %1").arg(index_));
+    p.drawText(QRectF(6, 4, 300, 18), Qt::AlignLeft, tr("frame %1").arg(index_));
+    if (hoverPixel_.x() >= 0) {  // pixel readout
+      const QString text = tr("(%1, %2)  rgb %3 %4 %5")
+                               .arg(hoverPixel_.x(), 0, 'f', 1)
+                               .arg(hoverPixel_.y(), 0, 'f', 1)
+                               .arg(hoverColour_.red())
+                               .arg(hoverColour_.green())
+                               .arg(hoverColour_.blue());
+      const QRectF box(6, height() - 22, 260, 18);
+      p.fillRect(box, QColor(0, 0, 0, 150));
+      p.drawText(box.adjusted(4, 0, 0, 0), Qt::AlignLeft | Qt::AlignVCenter, text);
+    }
   }
   if (!message_.isEmpty()) {
     p.setPen(QColor(200, 200, 200));
@@ -97,15 +127,25 @@ void VideoPane::mouseMoveEvent(QMouseEvent* e) {
     update();
   }
   const QPointF px = imagePointAt(e->position());
-  if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() && px.y() < image_.height())
-    emit pixelHovered(px, image_.pixelColor(static_cast<int>(px.x()), static_cast<int>(px.y())));
+  if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() && px.y() < image_.height()) {
+    hoverPixel_ = px;
+    hoverColour_ = image_.pixelColor(static_cast<int>(px.x()), static_cast<int>(px.y()));
+    emit pixelHovered(px, hoverColour_);
+    update();
+  } else if (hoverPixel_.x() >= 0) {
+    hoverPixel_ = {-1, -1};
+    update();
+  }
 }
 
 void VideoPane::mouseReleaseEvent(QMouseEvent* e) {
   if (dragging_ && (e->position() - pressPos_).manhattanLength() < 4 && e->button() == Qt::LeftButton) {
     const QPointF px = imagePointAt(e->position());
     if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() && px.y() < image_.height())
+    {
       emit pixelClicked(px);
+      emit pixelPicked(px.x(), px.y());
+    }
   }
   dragging_ = false;
 }

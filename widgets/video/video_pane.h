@@ -5,6 +5,9 @@
 
 #include <QImage>
 #include <QWidget>
+#include <memory>
+
+#include "core/overlay/overlay_primitives.h"
 
 namespace s4d::ui {
 
@@ -20,6 +23,11 @@ class VideoPane : public QWidget {
   const QImage& image() const { return image_; }
   const QString& message() const { return message_; }
 
+  // Drawn over the frame whose index it names (a stale overlay is not drawn).
+  void setOverlay(std::shared_ptr<const overlay::FrameOverlay> overlay);
+  const overlay::FrameOverlay* overlay() const { return overlay_.get(); }
+  bool overlayShown() const { return overlay_ && overlay_->videoFrame == index_; }
+
   void fit();
   double zoom() const { return zoom_; }
   // Image pixel under a widget position (may be outside the image).
@@ -30,6 +38,7 @@ class VideoPane : public QWidget {
  signals:
   void pixelHovered(QPointF pixel, QColor colour);
   void pixelClicked(QPointF pixel);
+  void pixelPicked(double u, double v);  // the same click, image coordinates
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -44,6 +53,9 @@ class VideoPane : public QWidget {
   QRectF imageRect() const;
 
   QImage image_;
+  std::shared_ptr<const overlay::FrameOverlay> overlay_;
+  QPointF hoverPixel_{-1, -1};
+  QColor hoverColour_;
   QString message_;
   int index_ = -1;
   double zoom_ = 1.0;  // relative to fit

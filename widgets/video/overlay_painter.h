@@ -1,0 +1,21 @@
+#pragma once
+// Draws a frame's overlay primitives (core/overlay) with QPainter, in image pixels: the
+// caller sets the transform from image to widget coordinates.
+
+#include <QPainter>
+
+#include "core/overlay/overlay_primitives.h"
+
+namespace s4d::ui {
+
+struct OverlayPaintOptions {
+  double pixelScale = 1.0;  // widget pixels per image pixel: keeps lines and points a fixed size
+  double boxWidth = 2.0, boneWidth = 2.5, meshWidth = 1.0;  // widget pixels
+  double pointSize = 2.5, keypointSize = 5.0;
+  int meshAlpha = 150;  // filled mesh opacity (0..255): the picture stays visible below
+};
+
+void paintOverlay(QPainter& painter, const overlay::FrameOverlay& overlay,
+                  const OverlayPaintOptions& options = {});
+
+}  // namespace s4d::ui
