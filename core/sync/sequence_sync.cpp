@@ -72,6 +72,51 @@ void finishStream(StreamSync& s, const std::vector<double>& lidarPeaks,
   s.message = s.match.message;
 }
 
+// A jump seen by the IMU and re-timed in the LiDAR stream.
+struct JumpTiming {
+  double imuTime = 0, lidarTime = 0;
+};
+
+// Moves each matched LiDAR suggestion to the time where the LiDAR foot signal best matches
+// the IMU jump's waveform, and refits the IMU clock.
+void retimeLidarPeaks(SequenceSync& out, const Waveform& imuWave, const Waveform& lidarWave,
+                      const SequenceSyncOptions& o, std::map<std::size_t, JumpTiming>& jumps) {
+  StreamSync& imu = out.imu;
+  if (!imu.fit) return;
+  int moved = 0;
+  for (std::size_t k = 0; k < imu.match.indices.size(); ++k) {
+    const auto [si, mi] = imu.match.indices[k];
+    const WaveformAlignment a =
+        alignToTemplate(imuWave, imu.peaks[si], lidarWave, out.lidarPeaks[mi], o.waveform);
+    if (!a.valid) continue;
+    jumps[mi] = {imu.peaks[si], a.time};
+    out.lidarPeaks[mi] = a.time;
+    imu.match.pairs[k].master = a.time;
+    ++moved;
+  }
+  if (moved) imu.fit = fitClock(imu.match.pairs, o.fit);
+}
+
+// The same for the video suggestions matched to re-timed LiDAR peaks; refits the clock.
+void retimeVideoPeaks(StreamSync& video, const Waveform& imuWave, const Waveform& videoWave,
+                      const SequenceSyncOptions& o,
+                      const std::map<std::size_t, JumpTiming>& jumps) {
+  if (!video.fit) return;
+  int moved = 0;
+  for (std::size_t k = 0; k < video.match.indices.size(); ++k) {
+    const auto [si, mi] = video.match.indices[k];
+    const auto jump = jumps.find(mi);
+    if (jump == jumps.end()) continue;
+    const WaveformAlignment a =
+        alignToTemplate(imuWave, jump->second.imuTime, videoWave, video.peaks[si], o.waveform);
+    if (!a.valid) continue;
+    video.peaks[si] = a.time;
+    video.match.pairs[k] = {a.time, jump->second.lidarTime};
+    ++moved;
+  }
+  if (moved) video.fit = fitClock(video.match.pairs, o.fit);
+}
+
 }  // namespace
 
 SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions& o) {
@@ -84,6 +129,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   out.imu.stream = "imu";
 
   // LiDAR: the master clock.
+  Waveform lidarWave;
   if (!o.lidarPeaks.empty()) {
     out.lidarPeaks = o.lidarPeaks;
     out.lidarScores.assign(o.lidarPeaks.size(), 1.0);
@@ -99,6 +145,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       const auto it = indexOfId.find(sp.pointFrame[k]);
       if (it != indexOfId.end() && it->second < pts.size()) pts[it->second] = sp.pointClouds[k];
     }
+    lidarWave = {times, lidarFootSignal(pts, o.lidar.minPoints)};
     for (const PeakCandidate& c : lidarJumpCandidates(times, pts, o.lidar)) {
       out.lidarPeaks.push_back(c.time);
       out.lidarScores.push_back(c.score);
@@ -114,6 +161,8 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
                           ": give the peak times (--lidar-peaks)");
 
   // IMU: jumps in the mocap motion at its native rate.
+  Waveform imuWave;
+  std::map<std::size_t, JumpTiming> jumps;  // by LiDAR peak index, once re-timed
   const fs::path imuPath = findEnding(dir / "mocap_data", ".npz");
   if (imuPath.empty()) {
     out.imu.message = "imu: no mocap_data/*.npz";
@@ -121,11 +170,17 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     const SmplMotion motion = readImuNpz(imuPath);  // before the (slower) body model
     const BodyModel model =
         o.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(o.modelNpz);
-    for (const JumpPeak& j : detectJumpPeaks(computeFootHeights(model, motion), o.imu)) {
+    const FootHeights feet = computeFootHeights(model, motion);
+    for (const JumpPeak& j : detectJumpPeaks(feet, o.imu)) {
       out.imu.peaks.push_back(j.time);
       out.imu.peakScores.push_back(1.0);
     }
+    imuWave.times = feet.times;
+    for (std::size_t k = 0; k < feet.times.size(); ++k)
+      imuWave.values.push_back(0.5 * (feet.left[k] + feet.right[k]));
     finishStream(out.imu, out.lidarPeaks, opt);
+    if (o.refineByWaveform && !lidarWave.times.empty())
+      retimeLidarPeaks(out, imuWave, lidarWave, opt, jumps);
   }
 
   // Video: the performer's box from the tracked detections.
@@ -153,12 +208,26 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       for (int j = 0; j < frames; ++j) times[j] = j / fps;
       VideoPeakOptions vo = o.video;
       if (vo.imageHeight == 0 && L.rgbInfo) vo.imageHeight = L.rgbInfo->camera.height;
-      for (const PeakCandidate& c :
-           videoJumpCandidates(times, performerBoxes(dets, hints, frames), vo)) {
+      const std::vector<std::optional<Box2d>> boxes = performerBoxes(dets, hints, frames);
+      for (const PeakCandidate& c : videoJumpCandidates(times, boxes, vo)) {
         out.video.peaks.push_back(c.time);
         out.video.peakScores.push_back(c.score);
       }
-      finishStream(out.video, out.lidarPeaks, opt);
+      if (jumps.size() >= 2) {
+        // Match against the LiDAR jumps the IMU confirmed: a spurious LiDAR suggestion can
+        // otherwise pair with a spurious video one.
+        std::vector<double> confirmed;
+        std::map<std::size_t, JumpTiming> byConfirmed;
+        for (const auto& [index, jump] : jumps) {
+          byConfirmed[confirmed.size()] = jump;
+          confirmed.push_back(jump.lidarTime);
+        }
+        finishStream(out.video, confirmed, opt);
+        retimeVideoPeaks(out.video, imuWave, {times, videoFootSignal(boxes, vo.imageHeight)}, opt,
+                         byConfirmed);
+      } else {
+        finishStream(out.video, out.lidarPeaks, opt);
+      }
     }
   }
   return out;

@@ -13,6 +13,7 @@
 #include "core/sync/jump_peaks.h"
 #include "core/sync/peak_matching.h"
 #include "core/sync/stream_peaks.h"
+#include "core/sync/waveform_alignment.h"
 
 namespace s4d::sync {
 
@@ -25,6 +26,10 @@ struct SequenceSyncOptions {
   VideoPeakOptions video;
   PeakMatchOptions match;
   ClockFitOptions fit;
+  // Re-time the suggested LiDAR and video peaks by matching each jump's whole waveform to
+  // the IMU's foot height (see waveform_alignment.h); the annotator's given times are kept.
+  bool refineByWaveform = true;
+  WaveformAlignOptions waveform;
 };
 
 struct StreamSync {

@@ -77,22 +77,51 @@ double iou(const Box2d& a, const Box2d& b) {
 }
 }  // namespace
 
+std::vector<double> lidarFootSignal(const std::vector<std::vector<Eigen::Vector3f>>& points,
+                                    int minPoints) {
+  std::vector<double> low(points.size(), kNaN);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (static_cast<int>(points[i].size()) < minPoints) continue;
+    float z = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector3f& p : points[i])
+      if (std::isfinite(p.z())) z = std::min(z, p.z());
+    if (std::isfinite(z)) low[i] = z;
+  }
+  return low;
+}
+
+std::vector<double> videoFootSignal(const std::vector<std::optional<Box2d>>& boxes,
+                                    int imageHeight) {
+  std::vector<double> heights;
+  for (const auto& b : boxes)
+    if (b && b->height() > 0 && std::isfinite(b->height())) heights.push_back(b->height());
+  std::vector<double> signal(boxes.size(), kNaN);
+  if (heights.empty()) return signal;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  const double bodyPx = heights[heights.size() / 2];
+  // Image rows grow downwards: the feet rising is -y2.
+  for (std::size_t j = 0; j < boxes.size(); ++j) {
+    const auto& b = boxes[j];
+    if (!b || !(b->height() > 0)) continue;
+    const bool clipped = imageHeight > 0 && b->y2 >= imageHeight - 1;
+    signal[j] = -(clipped ? b->y1 + bodyPx : b->y2) / bodyPx;
+  }
+  return signal;
+}
+
 std::vector<PeakCandidate> lidarJumpCandidates(
     const std::vector<double>& times, const std::vector<std::vector<Eigen::Vector3f>>& points,
     const LidarPeakOptions& options) {
   if (times.size() != points.size())
     throw InvalidArgument("lidarJumpCandidates: " + std::to_string(times.size()) + " times but " +
                           std::to_string(points.size()) + " point sets");
-  std::vector<double> low(times.size(), kNaN), high(times.size(), kNaN);
+  const std::vector<double> low = lidarFootSignal(points, options.minPoints);
+  std::vector<double> high(times.size(), kNaN);
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (static_cast<int>(points[i].size()) < options.minPoints) continue;
-    float z = std::numeric_limits<float>::infinity(), top = -z;
+    float top = -std::numeric_limits<float>::infinity();
     for (const Eigen::Vector3f& p : points[i])
-      if (std::isfinite(p.z())) {
-        z = std::min(z, p.z());
-        top = std::max(top, p.z());
-      }
-    if (std::isfinite(z)) low[i] = z;
+      if (std::isfinite(p.z())) top = std::max(top, p.z());
     if (std::isfinite(top)) high[i] = top;
   }
   std::vector<PeakCandidate> out =
@@ -119,20 +148,7 @@ std::vector<PeakCandidate> videoJumpCandidates(const std::vector<double>& times,
   if (times.size() != boxes.size())
     throw InvalidArgument("videoJumpCandidates: " + std::to_string(times.size()) + " times but " +
                           std::to_string(boxes.size()) + " boxes");
-  std::vector<double> heights;
-  for (const auto& b : boxes)
-    if (b && b->height() > 0 && std::isfinite(b->height())) heights.push_back(b->height());
-  if (heights.empty()) return {};
-  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
-  const double bodyPx = heights[heights.size() / 2];
-  // Image rows grow downwards: the feet rising is -y2.
-  std::vector<double> signal(times.size(), kNaN);
-  for (std::size_t j = 0; j < boxes.size(); ++j) {
-    const auto& b = boxes[j];
-    if (!b || !(b->height() > 0)) continue;
-    const bool clipped = options.imageHeight > 0 && b->y2 >= options.imageHeight - 1;
-    signal[j] = -(clipped ? b->y1 + bodyPx : b->y2) / bodyPx;
-  }
+  const std::vector<double> signal = videoFootSignal(boxes, options.imageHeight);
   return candidates(times, signal, options.minProminence, options.halfWindow,
                     9.81 / options.bodyHeight);
 }

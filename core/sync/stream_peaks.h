@@ -26,6 +26,14 @@ struct LidarPeakOptions {
   double halfWindow = 0.16;     // seconds of frames in the apex fit
   double gravity = 9.81;
 };
+// The signals the suggestions are found in (NaN where a frame has no data): the lowest
+// performer point per LiDAR frame (metres), and the feet's height in the video in body
+// heights (minus the box bottom, or the top plus the median body height when clipped).
+std::vector<double> lidarFootSignal(const std::vector<std::vector<Eigen::Vector3f>>& points,
+                                    int minPoints);
+std::vector<double> videoFootSignal(const std::vector<std::optional<Box2d>>& boxes,
+                                    int imageHeight);
+
 // `times[i]` is LiDAR frame i's time; `points[i]` the performer's points in it (may be empty).
 std::vector<PeakCandidate> lidarJumpCandidates(
     const std::vector<double>& times, const std::vector<std::vector<Eigen::Vector3f>>& points,

@@ -23,8 +23,8 @@ Generated generate(std::uint64_t seed) {
   test::TempDir dir("sync");
   synth::SynthOptions o = synth::lightSynthOptions(20);
   o.seed = seed;
-  o.lidarBeams = 128;  // the real sensor: 32 beams leave 12 cm between beams at 5 m
-  o.videoOffset = 0.2 + 0.1 * seed;
+  o.lidarBeams = 128;                 // the real sensor: 32 beams leave 12 cm between beams at 5 m
+  o.videoOffset = 0.1 + 0.08 * seed;  // the video starts before the first crouch
   o.imuOffset = -1.0 - 0.2 * seed;
   NullJobContext job;
   synth::generateCapture(o, dir.path(), job);
@@ -55,25 +55,32 @@ double nearest(const std::vector<double>& v, double t) {
   return best;
 }
 
-// What works today: every IMU jump (public rule, FK foot heights) within 5 ms of the true
-// apex, the LiDAR's first two jumps within 15 ms, and the IMU offset within 15 ms.
-void checkImuAndLidarStart(std::uint64_t seed) {
+// What holds today (regression guards; the requirement itself is in checkSeed below):
+// every IMU jump within 5 ms of its true apex, every LiDAR jump found within 10 ms after
+// the waveform re-timing, the four IMU jumps matched and the IMU offset within 15 ms, the
+// video offset within 30 ms (measured: 6 to 22 ms over seeds 1-5).
+void checkImuAndLidar(std::uint64_t seed) {
   const Generated g = generate(seed);
   const std::vector<double> imuTruth = g.truth["jump_apex"]["imu"];
   ASSERT_EQ(g.sync.imu.peaks.size(), imuTruth.size());
   for (std::size_t k = 0; k < imuTruth.size(); ++k)
     EXPECT_NEAR(g.sync.imu.peaks[k], imuTruth[k], 0.005) << "jump " << k;
   const std::vector<double> lidarTruth = g.truth["jump_apex"]["lidar"];
-  for (std::size_t k = 0; k < 2; ++k)
-    EXPECT_NEAR(nearest(g.sync.lidarPeaks, lidarTruth[k]), lidarTruth[k], 0.015) << "jump " << k;
+  for (std::size_t k = 0; k < lidarTruth.size(); ++k)
+    EXPECT_NEAR(nearest(g.sync.lidarPeaks, lidarTruth[k]), lidarTruth[k], 0.010) << "jump " << k;
   ASSERT_TRUE(g.sync.imu.fit) << g.sync.imu.message;
+  EXPECT_GE(g.sync.imu.match.pairs.size(), 3u);
   const double offset = g.truth["imu"]["offset"];
   EXPECT_NEAR(g.sync.imu.fit->clock.segments.front().model.offset, offset, 0.015);
+  ASSERT_TRUE(g.sync.video.fit) << g.sync.video.message;
+  const double videoOffset = g.truth["video"]["offset"];
+  EXPECT_NEAR(g.sync.video.fit->clock.segments.front().model.offset, videoOffset, 0.030);
 }
 
 // The full requirement (video and IMU offsets within 15 ms, drift within 100 ppm). Not met
-// yet: the LiDAR sees only a torso band of the performer during the last two jumps, so the
-// drift cannot be fitted, and the video suggestions include spurious peaks.
+// on 20 s captures: a jump is timed to about 3 ms in the LiDAR (20 Hz) and 10-20 ms in the
+// video (noisy boxes at 30 Hz), and over the 17 s between the first and last jumps 3 ms is
+// already 180 ppm of drift. Real captures are minutes long; run these to measure.
 void checkSeed(std::uint64_t seed) {
   const Generated g = generate(seed);
   const SequenceSync& s = g.sync;
@@ -94,11 +101,14 @@ void checkSeed(std::uint64_t seed) {
   }
 }
 
-TEST(SyncAccuracy, ImuJumpsAndLidarStartSeed1) {
-  checkImuAndLidarStart(1);
+TEST(SyncAccuracy, ImuAndLidarJumpsSeed1) {
+  checkImuAndLidar(1);
 }
-TEST(SyncAccuracy, ImuJumpsAndLidarStartSeed2) {
-  checkImuAndLidarStart(2);
+TEST(SyncAccuracy, ImuAndLidarJumpsSeed2) {
+  checkImuAndLidar(2);
+}
+TEST(SyncAccuracy, ImuAndLidarJumpsSeed3) {
+  checkImuAndLidar(3);
 }
 TEST(SyncAccuracy, DISABLED_FullRequirementSeed1) {
   checkSeed(1);
