@@ -17,6 +17,7 @@
 #include "app/jobs/job_status_widget.h"
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
+#include "app/window/review_panes_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
 #include "core/base/version.h"
@@ -45,6 +46,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   actions_->loadUserShortcuts();
   sequenceView_ = new SequenceViewController(
       StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_}, this);
+  reviewPanes_ = new ReviewPanesController(this, actions_, jobs_, sequenceView_,
+                                           StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
   statusBar()->addPermanentWidget(frameLabel_);
@@ -235,6 +238,7 @@ void MainWindow::openSequence(const QString& folder) {
       },
       [this, result, folder] {
         sequenceView_->setSequence(result->sequence, result->video, result->videoProblem);
+        reviewPanes_->setSequence(result->sequence);
         setProject(std::move(result->project), result->projectProblem);
         inspector_->setSection(tr("Sequence"), {});
         ui::InspectorPanel::Rows rows;
@@ -277,6 +281,7 @@ void MainWindow::openDemo() {
 void MainWindow::setProject(std::unique_ptr<ProjectSession> project, const QString& problem) {
   project_ = std::move(project);
   if (project_) connect(project_.get(), &ProjectSession::changed, this, &MainWindow::onProjectChanged);
+  reviewPanes_->setProject(project_.get());
   if (!problem.isEmpty())
     showError(tr("The project cannot be opened"),
               tr("%1\n\nThe sequence is open for viewing; edits are disabled so nothing can be lost.").arg(problem));

@@ -29,6 +29,7 @@ class ActionRegistry;
 class JobRunner;
 class ProjectSession;
 class SequenceViewController;
+class ReviewPanesController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -50,6 +51,7 @@ class MainWindow : public QMainWindow {
   ui::InspectorPanel* inspector() const { return inspector_; }
   ui::PlaybackController* playback() const { return playback_; }
   SequenceViewController* sequenceView() const { return sequenceView_; }
+  ReviewPanesController* reviewPanes() const { return reviewPanes_; }
   ActionRegistry* actions() const { return actions_; }
   JobRunner* jobs() const { return jobs_; }
 
@@ -81,6 +83,7 @@ class MainWindow : public QMainWindow {
   ActionRegistry* actions_ = nullptr;
   JobRunner* jobs_ = nullptr;
   SequenceViewController* sequenceView_ = nullptr;
+  ReviewPanesController* reviewPanes_ = nullptr;
   QMenu* recentMenu_ = nullptr;
   QLabel* frameLabel_ = nullptr;
   QLabel* projectLabel_ = nullptr;

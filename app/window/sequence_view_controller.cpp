@@ -3,6 +3,7 @@
 #include <QImage>
 #include <QMetaObject>
 
+#include "core/overlay/overlay_sources.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/common/latest_request_worker.h"
@@ -64,6 +65,8 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
     panes_.video->setMessage(videoProblem.isEmpty() ? tr("This sequence has no video") : videoProblem);
   }
   trajectoryLayer_->setTrajectory(sequence_->lidarTrajectory());
+  const auto& lt = sequence_->lidarTimes();
+  clocks_ = defaultStreamClocks(nullptr, lt.empty() ? 0.0 : lt.front());
   buildTimelineLanes();
   std::vector<double> times = sequence_->lidarTimes();
   if (times.empty() && !sequence_->lidarTrajectory().empty())
@@ -81,6 +84,8 @@ void SequenceViewController::clear() {
   trajectoryLayer_->setTrajectory({});
   wantedVideoFrame_ = wantedLidarFrame_ = -1;
   cameraInitialized_ = false;
+  laneExtras_ = {};
+  laneTracks_.reset();
   panes_.video->clear();
   panes_.timeline->setLanes({});
   panes_.viewport->requestRender();
@@ -92,11 +97,24 @@ void SequenceViewController::waitForLidarIdle() { cloudWorker_->waitIdle(); }
 
 int SequenceViewController::videoFrameForTime(double masterTime) const {
   if (!video_ || !sequence_) return -1;
-  // Until the streams are synchronized the video is assumed to start with the first LiDAR
-  // frame and to run on the same clock.
-  const auto& lidar = sequence_->lidarTimes();
-  const double t0 = lidar.empty() ? 0.0 : lidar.front();
-  return video_->index().frameIndexAt(masterTime - t0);
+  return video_->index().frameIndexAt(clocks_.video.model.toStream(masterTime));
+}
+
+void SequenceViewController::setStreamClocks(const StreamClocks& clocks) {
+  clocks_ = clocks;
+  if (!sequence_) return;
+  buildTimelineLanes();
+  onFrameChanged(panes_.playback->currentFrame(), panes_.playback->currentTime());
+}
+
+void SequenceViewController::setLaneExtras(int imuFrames, double imuRate,
+                                           std::shared_ptr<const overlay::OverlayInputs> tracks,
+                                           ProjectLaneData project) {
+  laneExtras_.imuFrames = imuFrames;
+  laneExtras_.imuRate = imuRate;
+  laneExtras_.project = std::move(project);
+  laneTracks_ = std::move(tracks);
+  if (sequence_) buildTimelineLanes();
 }
 
 void SequenceViewController::onFrameChanged(int frame, double time) {
@@ -147,20 +165,20 @@ void SequenceViewController::setBookmarks(std::vector<double> times) {
 }
 
 void SequenceViewController::buildTimelineLanes() {
-  std::vector<ui::TimelineLane> lanes;
-  ui::TimelineLane lidar{tr("LiDAR"), QColor(110, 180, 250), sequence_->lidarTimes(), {}};
-  lanes.push_back(std::move(lidar));
+  LaneInputs in = laneExtras_;
+  in.lidarTimes = sequence_->lidarTimes();
+  in.clocks = clocks_;
+  in.bookmarks = bookmarks_;
   if (video_) {
-    ui::TimelineLane v{tr("Video"), QColor(140, 220, 140), {}, {}};
-    const auto& lt = sequence_->lidarTimes();
-    const double t0 = lt.empty() ? 0.0 : lt.front();
     const auto& idx = video_->index();
-    v.instants.reserve(static_cast<std::size_t>(idx.frameCount()));
-    for (int i = 0; i < idx.frameCount(); ++i) v.instants.push_back(t0 + idx.seconds(i));
-    lanes.push_back(std::move(v));
+    in.videoStreamTimes.reserve(static_cast<std::size_t>(idx.frameCount()));
+    for (int i = 0; i < idx.frameCount(); ++i) in.videoStreamTimes.push_back(idx.seconds(i));
   }
-  lanes.push_back(ui::TimelineLane{tr("Bookmarks"), QColor(250, 170, 60), bookmarks_, {}});
-  panes_.timeline->setLanes(std::move(lanes));
+  if (laneTracks_) {
+    in.boxesByVideoFrame = &laneTracks_->boxesByVideoFrame;
+    in.performerTrack = laneTracks_->performerTrack;
+  }
+  panes_.timeline->setLanes(app::buildTimelineLanes(in));
 }
 
 void SequenceViewController::updateInspector(int frame, double time) {
@@ -169,7 +187,10 @@ void SequenceViewController::updateInspector(int frame, double time) {
   rows.emplace_back(tr("master time"), QString::number(time, 'f', 3) + " s");
   if (frame < static_cast<int>(sequence_->lidarFrameCount()))
     rows.emplace_back(tr("file"), QString::fromStdString(sequence_->lidarFramePath(frame).filename().string()));
-  if (video_) rows.emplace_back(tr("video frame"), QString::number(wantedVideoFrame_));
+  if (video_) {
+    rows.emplace_back(tr("video frame"), QString::number(wantedVideoFrame_));
+    rows.emplace_back(tr("video clock"), QString::fromStdString(clocks_.video.source));
+  }
   const auto& traj = sequence_->lidarTrajectory();
   if (frame >= 0 && frame < static_cast<int>(traj.size())) {
     const auto& p = traj[static_cast<std::size_t>(frame)].translation;

@@ -8,11 +8,16 @@
 #include <QPointer>
 #include <memory>
 
+#include "app/window/stream_clocks.h"
+#include "app/window/timeline_lanes.h"
 #include "core/model/point_cloud.h"
 
 namespace s4d {
 class Sequence;
 class VideoFrameSource;
+namespace overlay {
+struct OverlayInputs;
+}
 }  // namespace s4d
 
 namespace s4d::ui {
@@ -50,6 +55,16 @@ class SequenceViewController : public QObject {
   void setBookmarks(std::vector<double> times);
 
   const Sequence* sequence() const { return sequence_.get(); }
+  std::shared_ptr<const Sequence> sharedSequence() const { return sequence_; }
+
+  // How the video and IMU clocks map to master time (the video pane and lanes follow).
+  // Until set, the video is assumed to start with the first LiDAR frame.
+  void setStreamClocks(const StreamClocks& clocks);
+  const StreamClocks& streamClocks() const { return clocks_; }
+  // Lanes beyond LiDAR/video/bookmarks: IMU frames, tracks (from the overlay inputs), and
+  // what the project holds (peaks, segments, review items).
+  void setLaneExtras(int imuFrames, double imuRate, std::shared_ptr<const overlay::OverlayInputs> tracks,
+                     ProjectLaneData project);
   // The LiDAR frame the 3D view shows now (-1 before the first one arrived).
   int shownLidarFrame() const;
   // The video frame that belongs to the current master time (-1 without video).
@@ -78,6 +93,9 @@ class SequenceViewController : public QObject {
   std::unique_ptr<ui::TrajectoryLayer> trajectoryLayer_;
   std::unique_ptr<ui::LatestRequestWorker> cloudWorker_;
   std::vector<double> bookmarks_;
+  StreamClocks clocks_;
+  LaneInputs laneExtras_;
+  std::shared_ptr<const overlay::OverlayInputs> laneTracks_;
   int wantedVideoFrame_ = -1;
   int wantedLidarFrame_ = -1;
   bool cameraInitialized_ = false;

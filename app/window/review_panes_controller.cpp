@@ -1,0 +1,287 @@
+#include "app/window/review_panes_controller.h"
+
+#include <QAction>
+#include <QDockWidget>
+#include <QMainWindow>
+#include <QMenu>
+#include <QMenuBar>
+
+#include "app/jobs/job_runner.h"
+#include "app/project/project_session.h"
+#include "app/window/action_registry.h"
+#include "app/window/sequence_view_controller.h"
+#include "core/sequence/sequence.h"
+#include "widgets/common/latest_request_worker.h"
+#include "widgets/panels/plot_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+#include "widgets/video/video_pane.h"
+
+namespace s4d::app {
+
+ReviewPanesController::ReviewPanesController(QMainWindow* window, ActionRegistry* actions,
+                                             JobRunner* jobs, SequenceViewController* view,
+                                             const StudioPanes& panes)
+    : QObject(window),
+      actions_(actions),
+      jobs_(jobs),
+      view_(view),
+      panes_(std::make_unique<StudioPanes>(panes)),
+      worker_(std::make_unique<ui::LatestRequestWorker>()) {
+  plots_ = new ui::PlotPanel(window);
+  auto* dock = new QDockWidget(tr("Plots"), window);
+  dock->setObjectName("plotDock");
+  dock->setWidget(plots_);
+  window->addDockWidget(Qt::RightDockWidgetArea, dock);
+  createActions(window);
+  auto* pb = panes_->playback;
+  connect(pb, &ui::PlaybackController::currentFrameChanged, this,
+          &ReviewPanesController::onFrameChanged);
+  connect(panes_->timeline, &ui::TimelineWidget::visibleRangeChanged, plots_,
+          &ui::PlotPanel::setTimeRange);
+  connect(plots_, &ui::PlotPanel::scrubbed, pb, &ui::PlaybackController::seekTime);
+}
+
+ReviewPanesController::~ReviewPanesController() {
+  worker_.reset();
+}
+
+void ReviewPanesController::createActions(QMainWindow* window) {
+  QMenu* menu = window->menuBar()->addMenu(tr("&Overlays"));
+  struct Toggle {
+    const char* id;
+    QString text;
+    const char* key;
+    bool overlay::OverlayLayers::*member;
+  };
+  const Toggle toggles[] = {
+      {"overlay.boxes", tr("2D boxes and track IDs"), "Alt+1", &overlay::OverlayLayers::boxes},
+      {"overlay.skeletons", tr("COCO-17 skeletons"), "Alt+2", &overlay::OverlayLayers::skeletons},
+      {"overlay.lidar", tr("LiDAR points (colour by depth)"), "Alt+3",
+       &overlay::OverlayLayers::lidarPoints},
+      {"overlay.mesh", tr("SMPL mesh"), "Alt+4", &overlay::OverlayLayers::mesh},
+      {"overlay.meshFilled", tr("Filled mesh (else wireframe)"), "Alt+5",
+       &overlay::OverlayLayers::meshFilled},
+      {"overlay.performerPoints", tr("Performer's points"), "Alt+6",
+       &overlay::OverlayLayers::performerPoints},
+  };
+  for (const Toggle& t : toggles) {
+    QAction* a =
+        actions_->add(t.id, t.text, tr("Overlays"), QKeySequence(QString::fromLatin1(t.key)));
+    a->setCheckable(true);
+    a->setChecked(layers_.*t.member);
+    auto member = t.member;
+    connect(a, &QAction::toggled, this, [this, member](bool on) {
+      overlay::OverlayLayers l = layers_;
+      l.*member = on;
+      setLayers(l);
+    });
+    menu->addAction(a);
+  }
+  menu->addSeparator();
+  auto* tl = panes_->timeline;
+  auto* pb = panes_->playback;
+  connect(actions_->add("timeline.nextItem", tr("Next item on the selected lane"), tr("Timeline"),
+                        QKeySequence(Qt::Key_Period)),
+          &QAction::triggered, this, [this] { jumpToItem(+1); });
+  connect(actions_->add("timeline.prevItem", tr("Previous item on the selected lane"),
+                        tr("Timeline"), QKeySequence(Qt::Key_Comma)),
+          &QAction::triggered, this, [this] { jumpToItem(-1); });
+  connect(actions_->add("timeline.nextLane", tr("Select the lane below"), tr("Timeline"),
+                        QKeySequence(tr("Alt+Down"))),
+          &QAction::triggered, tl, [tl] { tl->setSelectedLane(tl->selectedLane() + 1); });
+  connect(actions_->add("timeline.prevLane", tr("Select the lane above"), tr("Timeline"),
+                        QKeySequence(tr("Alt+Up"))),
+          &QAction::triggered, tl, [tl] { tl->setSelectedLane(tl->selectedLane() - 1); });
+  auto updateLoop = [tl, pb](int first, int last) {
+    pb->setLoopRange(first, last);
+    const auto& t = pb->frameTimes();
+    if (first <= last && last < static_cast<int>(t.size()))
+      tl->setLoopRange(t[static_cast<std::size_t>(first)], t[static_cast<std::size_t>(last)]);
+    else
+      tl->setLoopRange(0, -1);
+  };
+  // The loop's ends live in the playback controller; remember them here to edit one end.
+  auto loopEnds = std::make_shared<std::pair<int, int>>(0, -1);
+  connect(actions_->add("play.loopIn", tr("Loop from the playhead"), tr("Playback"),
+                        QKeySequence(Qt::Key_I)),
+          &QAction::triggered, this, [pb, loopEnds, updateLoop] {
+            loopEnds->first = pb->currentFrame();
+            if (loopEnds->second < loopEnds->first) loopEnds->second = pb->frameCount() - 1;
+            updateLoop(loopEnds->first, loopEnds->second);
+          });
+  connect(actions_->add("play.loopOut", tr("Loop to the playhead"), tr("Playback"),
+                        QKeySequence(Qt::Key_O)),
+          &QAction::triggered, this, [pb, loopEnds, updateLoop] {
+            loopEnds->second = pb->currentFrame();
+            if (loopEnds->first > loopEnds->second) loopEnds->first = 0;
+            updateLoop(loopEnds->first, loopEnds->second);
+          });
+  connect(actions_->add("play.loopClear", tr("Clear the loop"), tr("Playback"),
+                        QKeySequence(tr("Alt+L"))),
+          &QAction::triggered, this, [loopEnds, updateLoop] {
+            *loopEnds = {0, -1};
+            updateLoop(0, -1);
+          });
+  for (const char* id : {"timeline.prevItem", "timeline.nextItem", "timeline.prevLane",
+                         "timeline.nextLane", "play.loopIn", "play.loopOut", "play.loopClear"})
+    menu->addAction(actions_->action(id));
+  menu->addSeparator();
+  if (auto* dock = window->findChild<QDockWidget*>("plotDock"))
+    menu->addAction(dock->toggleViewAction());
+  actions_->loadUserShortcuts();  // the user's keys for the actions added here
+}
+
+void ReviewPanesController::setLayers(const overlay::OverlayLayers& layers) {
+  layers_ = layers;
+  requestOverlay();
+}
+
+void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence) {
+  if (extrasJob_) jobs_->cancel(extrasJob_);
+  worker_->setHandler({});
+  sequence_ = std::move(sequence);
+  extras_.reset();
+  shownVideoFrame_ = shownLidarFrame_ = -1;
+  panes_->video->setOverlay(nullptr);
+  plots_->clear();
+  if (!sequence_) return;
+  plots_->setTimeRange(panes_->timeline->visibleBegin(), panes_->timeline->visibleEnd());
+  auto result = std::make_shared<std::shared_ptr<const SequenceExtras>>();
+  auto seq = sequence_;
+  extrasJob_ = jobs_->submit(
+      tr("Reading overlays and plots"),
+      [result, seq](JobContext& job) {
+        *result = std::make_shared<SequenceExtras>(loadSequenceExtras(*seq, job));
+      },
+      [this, result, seq] {
+        if (seq == sequence_) onExtras(*result);
+      },
+      [](const QString&, bool) {});
+}
+
+void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extras) {
+  extrasJob_ = 0;
+  extras_ = std::move(extras);
+  const Sequence* seq = sequence_.get();
+  auto inputs = extras_->overlay;
+  worker_->setHandler([this, seq, inputs](int serial) {
+    Pending p;
+    {
+      std::lock_guard lock(pendingMutex_);
+      p = pending_;
+    }
+    std::shared_ptr<const PointCloud> cloud;
+    if (p.layers.lidarPoints && p.lidarFrame >= 0 &&
+        p.lidarFrame < static_cast<int>(seq->lidarFrameCount())) {
+      try {
+        cloud = seq->lidarFrame(
+            static_cast<std::size_t>(p.lidarFrame));  // cached: shared with the 3D view
+      } catch (const std::exception&) {
+      }
+    }
+    auto out = std::make_shared<overlay::FrameOverlay>();
+    if (inputs) {
+      overlay::OverlayRequest r;
+      r.videoFrame = p.videoFrame;
+      r.lidarFrame = p.lidarFrame;
+      r.lidarCloud = cloud.get();
+      r.layers = p.layers;
+      *out = overlay::buildFrameOverlay(*inputs, r);
+    }
+    QMetaObject::invokeMethod(
+        this,
+        [this, out, serial] {
+          if (serial != requestSerial_) return;  // the playhead moved on
+          shownVideoFrame_ = out->videoFrame;
+          shownLidarFrame_ = out->lidarFrame;
+          panes_->video->setOverlay(out);
+          emit overlayShown(out->videoFrame, out->lidarFrame);
+        },
+        Qt::QueuedConnection);
+  });
+  refreshClocksAndLanes();
+  fillPlots();
+  requestOverlay();
+  emit extrasLoaded();
+}
+
+void ReviewPanesController::setProject(ProjectSession* project) {
+  if (project_) disconnect(project_, nullptr, this, nullptr);
+  project_ = project;
+  if (project_)
+    connect(project_, &ProjectSession::changed, this,
+            &ReviewPanesController::refreshClocksAndLanes);
+  refreshClocksAndLanes();
+}
+
+void ReviewPanesController::refreshClocksAndLanes() {
+  if (!sequence_ || !extras_) return;
+  StreamClocks clocks = extras_->defaultClocks;
+  ProjectLaneData lanes;
+  if (project_) {
+    try {
+      applyProjectClocks(project_->store(), clocks);
+      lanes = readProjectLaneData(project_->store(), clocks);
+    } catch (const std::exception&) {
+      // An unreadable project entry must not take the lanes down: the defaults stay.
+    }
+  }
+  view_->setLaneExtras(extras_->imuFrames, extras_->imuRate, extras_->overlay, std::move(lanes));
+  view_->setStreamClocks(clocks);
+}
+
+void ReviewPanesController::fillPlots() {
+  plots_->clear();
+  if (!extras_) return;
+  if (!extras_->leftFoot.times.empty())
+    plots_->setPlot(ui::Plot{
+        "imu.feet",
+        tr("IMU feet (m)"),
+        {{tr("left"), QColor(120, 200, 255), extras_->leftFoot.times, extras_->leftFoot.values},
+         {tr("right"), QColor(255, 160, 90), extras_->rightFoot.times,
+          extras_->rightFoot.values}}});
+  if (!extras_->performerPoints.times.empty())
+    plots_->setPlot(ui::Plot{"performer.points",
+                             tr("performer points"),
+                             {{tr("points"), QColor(255, 80, 200), extras_->performerPoints.times,
+                               extras_->performerPoints.values}}});
+  plots_->setTimeRange(panes_->timeline->visibleBegin(), panes_->timeline->visibleEnd());
+  plots_->setPlayheadTime(panes_->playback->currentTime());
+}
+
+void ReviewPanesController::onFrameChanged(int, double time) {
+  plots_->setPlayheadTime(time);
+  requestOverlay();
+}
+
+void ReviewPanesController::requestOverlay() {
+  if (!sequence_ || !extras_) return;
+  {
+    std::lock_guard lock(pendingMutex_);
+    pending_.lidarFrame = panes_->playback->currentFrame();
+    pending_.videoFrame = view_->videoFrameForTime(panes_->playback->currentTime());
+    pending_.layers = layers_;
+  }
+  worker_->request(++requestSerial_);
+}
+
+void ReviewPanesController::jumpToItem(int direction) {
+  auto* tl = panes_->timeline;
+  auto* pb = panes_->playback;
+  double t = pb->currentTime();
+  // An item less than half a frame away would snap back to this frame: skip to the next.
+  for (int guard = 0; guard < 1000; ++guard) {
+    const auto next = tl->adjacentItemTime(tl->selectedLane(), t, direction);
+    if (!next) return;
+    const int frame = pb->frameNearest(*next);
+    if (frame != pb->currentFrame()) return pb->setCurrentFrame(frame);
+    t = *next;
+  }
+}
+
+void ReviewPanesController::waitForOverlayIdle() {
+  worker_->waitIdle();
+}
+
+}  // namespace s4d::app

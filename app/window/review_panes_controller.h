@@ -1,0 +1,91 @@
+#pragma once
+// The review experience around the playhead: video overlays (computed off the GUI thread,
+// newest request wins), the plot dock, the extra timeline lanes and the stream clocks, and
+// the keyboard actions for them (overlay toggles, next/previous item on the selected lane,
+// loop range, lane selection).
+
+#include <QObject>
+#include <QPointer>
+#include <memory>
+#include <mutex>
+
+#include "app/project/project_session.h"
+#include "app/window/sequence_extras.h"
+#include "core/overlay/overlay_primitives.h"
+
+class QMainWindow;
+
+namespace s4d {
+class Sequence;
+}
+namespace s4d::ui {
+class LatestRequestWorker;
+class PlotPanel;
+}  // namespace s4d::ui
+
+namespace s4d::app {
+
+class ActionRegistry;
+class JobRunner;
+class SequenceViewController;
+struct StudioPanes;
+
+class ReviewPanesController : public QObject {
+  Q_OBJECT
+ public:
+  ReviewPanesController(QMainWindow* window, ActionRegistry* actions, JobRunner* jobs,
+                        SequenceViewController* view, const StudioPanes& panes);
+  ~ReviewPanesController() override;
+
+  // Starts reading the sequence's extras on a worker; panes fill when done.
+  void setSequence(std::shared_ptr<const Sequence> sequence);
+  // The project's clocks, peaks, segments and review items (null: none). Re-read on change.
+  void setProject(ProjectSession* project);
+
+  const overlay::OverlayLayers& layers() const { return layers_; }
+  void setLayers(const overlay::OverlayLayers& layers);
+  ui::PlotPanel* plotPanel() const { return plots_; }
+  bool extrasReady() const { return extras_ != nullptr; }
+  const SequenceExtras* extras() const { return extras_.get(); }
+  // The frames of the newest overlay handed to the video pane (-1 before any).
+  int overlayVideoFrame() const { return shownVideoFrame_; }
+  int overlayLidarFrame() const { return shownLidarFrame_; }
+
+  // Moves the playhead to the next / previous item of the timeline's selected lane.
+  void jumpToItem(int direction);
+  void waitForOverlayIdle();  // tests only
+
+ signals:
+  void extrasLoaded();
+  void overlayShown(int videoFrame, int lidarFrame);
+
+ private:
+  struct Pending {
+    int videoFrame = -1, lidarFrame = -1;
+    overlay::OverlayLayers layers;
+  };
+  void createActions(QMainWindow* window);
+  void onFrameChanged(int frame, double time);
+  void requestOverlay();
+  void onExtras(std::shared_ptr<const SequenceExtras> extras);
+  void refreshClocksAndLanes();
+  void fillPlots();
+
+  ActionRegistry* actions_;
+  JobRunner* jobs_;
+  SequenceViewController* view_;
+  std::unique_ptr<StudioPanes> panes_;
+  ui::PlotPanel* plots_ = nullptr;
+  QPointer<ProjectSession> project_;  // null once the window drops it
+  std::shared_ptr<const Sequence> sequence_;
+  std::shared_ptr<const SequenceExtras> extras_;
+  overlay::OverlayLayers layers_;
+  std::unique_ptr<ui::LatestRequestWorker> worker_;
+  std::mutex pendingMutex_;
+  Pending pending_;  // what the worker computes next (guarded)
+  int requestSerial_ = 0;
+  int shownVideoFrame_ = -1, shownLidarFrame_ = -1;
+  int extrasJob_ = 0;
+};
+
+}  // namespace s4d::app
