@@ -1,0 +1,60 @@
+#pragma once
+// Options of the joint fit (the SLOPER4D optimization): weights of every loss term, the
+// segment length and overlap, solver iterations, the stable-foot threshold, the robust-loss
+// scale, the density of the mesh samples and threads. A JSON preset file holds any subset
+// of the fields under the same names; unknown keys are refused.
+
+#include <filesystem>
+#include <string>
+
+namespace s4d::fit {
+
+struct FitOptions {
+  // --- Segments.
+  int segmentFrames = 100;  // k: LiDAR frames per segment
+  int overlapFrames = 10;   // frames shared with the previous segment (cross-faded)
+
+  // --- Loss weights: L = L_smt + sc L_sc + pri L_pri + m2p L_m2p,
+  //     L_smt = trans L_trans + orient L_orit + joints L_jts.
+  double wTrans = 100.0;         // squared second differences of the pelvis translation
+  double wOrient = 1.0;          // squared orientation change between frames
+  double wJoints = 10.0;         // squared second differences of the pelvis-relative joints
+  double wContact = 10.0;        // stable feet to the nearest scene surface (point to plane)
+  double wFootSlide = 10.0;      // stable feet keep their world position between frames
+  double wPrior = 1.0;           // orientation close to the IMU's
+  double wPriorVelocity = 10.0;  // frame-to-frame translation close to the IMU's
+  double wMeshToPoints = 1.0;    // Chamfer between visible-mesh samples and human points
+  // Share of wMeshToPoints given to the samples-to-points direction: samples with no
+  // LiDAR return nearby (dropouts, occluders) bias it, so it is off by default (measured).
+  double samplesToPointsShare = 0.0;
+  double wBoundary = 100.0;      // overlap frames close to the previous segment's result
+
+  // --- Data term.
+  double robustScale = 0.05;        // metres: Cauchy loss scale of the Chamfer residuals
+  double sampleResolution = 0.004;  // radians between mesh sample rays (LiDAR-like)
+  int minHumanPoints = 5;           // fewer points in a frame: no data term there
+  double maxCorrespondence = 0.3;   // metres: farther nearest neighbours are ignored
+
+  // --- Contact.
+  double stableFootSpeed = 0.1;  // m/s: a foot is stable when its vertices move slower
+  double contactRadius = 0.3;    // metres: scene points farther from a foot are ignored
+
+  // --- Solver.
+  int iterations = 15;  // Ceres iterations per outer round
+  int outerRounds = 3;  // correspondence re-association rounds per segment
+  int threads = 2;      // Ceres threads (0 = hardware concurrency)
+
+  // Throws InvalidArgument naming the first bad field.
+  void check() const;
+};
+
+// Reads a JSON preset: an object with any of the fields above (snake_case names, see
+// presetKeys()). Throws FormatError naming the file and the key for unknown keys, wrong
+// types or values check() refuses. Fields the file does not name keep `base`'s values.
+FitOptions readFitPreset(const std::filesystem::path& path, const FitOptions& base = {});
+// Writes every field (atomically).
+void writeFitPreset(const std::filesystem::path& path, const FitOptions& options);
+// The preset as JSON text (every field).
+std::string fitPresetJson(const FitOptions& options);
+
+}  // namespace s4d::fit

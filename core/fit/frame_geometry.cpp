@@ -1,0 +1,95 @@
+#include "core/fit/frame_geometry.h"
+
+#include <algorithm>
+
+#include "core/body/body_parts.h"
+#include "core/body/lbs.h"
+#include "core/body/visibility.h"
+
+namespace s4d::fit {
+namespace {
+
+constexpr std::size_t kMaxFootVertices = 12;  // per sole set: enough for a contact patch
+
+std::vector<int> thinned(const std::vector<int>& v) {
+  if (v.size() <= kMaxFootVertices) return v;
+  std::vector<int> out;
+  for (std::size_t k = 0; k < kMaxFootVertices; ++k)
+    out.push_back(v[k * v.size() / kMaxFootVertices]);
+  return out;
+}
+
+Eigen::Vector3d centroid(const VertexMatrix& verts, const std::vector<int>& ids) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const int i : ids) c += verts.row(i).transpose();
+  return ids.empty() ? c : Eigen::Vector3d(c / static_cast<double>(ids.size()));
+}
+
+}  // namespace
+
+BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
+                                 const FitOptions& options, JobContext& job) {
+  input.check();
+  const int n = static_cast<int>(input.frames.size());
+  if (first < 0 || last >= n || first > last)
+    throw InvalidArgument("fit: frame range " + std::to_string(first) + ":" + std::to_string(last) +
+                          " outside the " + std::to_string(n) + " input frames");
+  const BodyModel& model = *input.model;
+  const ShapedBody shaped = shapeBody(model, input.betas);
+  const FootVertexSets feet = findFootVertices(model);
+  const std::array<std::vector<int>, 4> sets = {thinned(feet.leftHeel), thinned(feet.leftToe),
+                                                thinned(feet.rightHeel), thinned(feet.rightToe)};
+  BodyGeometry g;
+  g.restPelvis = shaped.joints.row(0).transpose();
+  g.frames.resize(last - first + 1);
+
+  // Foot-set centroids of the IMU motion on [first-1, last+1] for the stability test.
+  const int lo = std::max(0, first - 1), hi = std::min(n - 1, last + 1);
+  std::vector<std::array<Eigen::Vector3d, 4>> footCentres(hi - lo + 1);
+  LidarSamplingOptions sampling;
+  sampling.azimuthResolution = sampling.elevationResolution = options.sampleResolution;
+  for (int i = lo; i <= hi; ++i) {
+    job.throwIfCancelled();
+    const FitFrame& f = input.frames[i];
+    const BodyFrame body = evaluateFrame(model, shaped, f.imuPose, f.imuTrans, true);
+    for (int s = 0; s < 4; ++s) footCentres[i - lo][s] = centroid(body.vertices, sets[s]);
+    if (i < first || i > last) continue;
+    FrameGeometry& fg = g.frames[i - first];
+    const Eigen::Vector3d origin = g.restPelvis + f.imuTrans;
+    fg.imuRotation = rodrigues(Eigen::Vector3d(f.imuPose[0], f.imuPose[1], f.imuPose[2]));
+    for (int j = 0; j < 24; ++j) fg.jointOffsets[j] = body.joints.row(j).transpose() - origin;
+    for (int s = 0; s < 4; ++s)
+      for (const int v : sets[s])
+        fg.footOffsets[s].push_back(body.vertices.row(v).transpose() - origin);
+    if (!f.humanPoints.empty()) {
+      const auto samples =
+          sampleVisibleSurface(body.vertices, model.faces(), f.sensorPosition, sampling);
+      fg.sampleOffsets.reserve(samples.size());
+      fg.sampleNormals.reserve(samples.size());
+      for (const auto& s : samples) {
+        const auto face = model.faces().row(s.face);
+        const Eigen::Vector3d a = body.vertices.row(face[0]).transpose();
+        const Eigen::Vector3d b = body.vertices.row(face[1]).transpose();
+        const Eigen::Vector3d c = body.vertices.row(face[2]).transpose();
+        const Eigen::Vector3d nrm = (b - a).cross(c - a);
+        if (nrm.norm() < 1e-12) continue;
+        fg.sampleOffsets.push_back(s.point - origin);
+        fg.sampleNormals.push_back(nrm.normalized());
+      }
+    }
+    job.reportProgress(static_cast<double>(i - first + 1) / (last - first + 1),
+                       "precomputing body geometry");
+  }
+  // Stable: the set's centroid speed (central difference where possible) below threshold.
+  for (int i = first; i <= last; ++i) {
+    const int a = std::max(lo, i - 1), b = std::min(hi, i + 1);
+    const double dt = input.frames[b].time - input.frames[a].time;
+    for (int s = 0; s < 4; ++s) {
+      const double d = (footCentres[b - lo][s] - footCentres[a - lo][s]).norm();
+      g.frames[i - first].footStable[s] = b > a && dt > 0 && d / dt < options.stableFootSpeed;
+    }
+  }
+  return g;
+}
+
+}  // namespace s4d::fit

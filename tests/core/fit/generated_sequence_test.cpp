@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/base/error.h"
+#include "core/eval/joint_metrics.h"
+#include "core/fit/fit_input.h"
+#include "core/fit/foot_metrics.h"
+#include "core/fit/icp_baseline.h"
+#include "core/fit/sequence_fitter.h"
+#include "core/npz/npz.h"
+#include "core/synth/generator.h"
+#include "test_support.h"
+
+namespace s4d::fit {
+namespace {
+namespace fs = std::filesystem;
+
+SmplMotion truthMotion(const fs::path& seq) {
+  const NpzReader npz(seq / "ground_truth" / "smpl_gt.npz");
+  const auto poses = npz.read("poses").toDoubles();
+  const auto trans = npz.read("trans").toDoubles();
+  SmplMotion m;
+  const std::size_t n = trans.size() / 3;
+  m.poses.resize(n);
+  m.trans.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 72; ++k) m.poses[i][k] = poses[i * 72 + k];
+    m.trans[i] = Eigen::Vector3d(trans[3 * i], trans[3 * i + 1], trans[3 * i + 2]);
+  }
+  const auto betas = npz.read("betas").toDoubles();
+  for (int k = 0; k < 10; ++k) m.betas[k] = betas[k];
+  return m;
+}
+
+SmplMotion motionOf(const FitInput& in, const std::vector<SmplPose>& poses,
+                    const std::vector<Eigen::Vector3d>& trans) {
+  SmplMotion m;
+  m.poses = poses;
+  m.trans = trans;
+  m.betas = in.betas;
+  for (const auto& f : in.frames) m.times.push_back(f.time);
+  return m;
+}
+
+struct Figures {
+  double imu = 0, fit = 0, icp = 0, fitSeconds = 0, icpSeconds = 0;
+  FootMetrics imuFeet, fitFeet, truthFeet;
+};
+
+// G-MPJPE (mm) of the IMU motion, the fit and the ICP baseline on one generated sequence.
+Figures measure(const fs::path& seq, const FitOptions& options) {
+  NullJobContext job;
+  const FitInput in = loadFitInput(seq, {}, job);
+  const int n = static_cast<int>(in.frames.size());
+  SmplMotion truth = truthMotion(seq);
+  EXPECT_EQ(truth.size(), in.frames.size());
+  std::vector<SmplPose> imuPoses;
+  std::vector<Eigen::Vector3d> imuTrans;
+  for (const auto& f : in.frames) imuPoses.push_back(f.imuPose), imuTrans.push_back(f.imuTrans);
+  const SequenceFitResult fit = fitSequence(in, 0, n - 1, options, job);
+  const FitResult icp = icpBaseline(in, 0, n - 1, options, job);
+  Figures fig;
+  const auto g = [&](const std::vector<SmplPose>& p, const std::vector<Eigen::Vector3d>& t) {
+    return eval::compareMotions(*in.model, motionOf(in, p, t), truth, false).meanGlobalMpjpe;
+  };
+  fig.imu = g(imuPoses, imuTrans);
+  fig.fit = g(fit.poses, fit.trans);
+  fig.icp = g(icp.poses, icp.trans);
+  fig.fitSeconds = fit.seconds;
+  fig.icpSeconds = icp.seconds;
+  // Foot metrics against the LiDAR scene map near the trajectory.
+  if (in.scene) {
+    fig.imuFeet = footMetrics(*in.model, motionOf(in, imuPoses, imuTrans), *in.scene);
+    fig.fitFeet = footMetrics(*in.model, motionOf(in, fit.poses, fit.trans), *in.scene);
+    SmplMotion t = truth;
+    t.times = motionOf(in, imuPoses, imuTrans).times;
+    fig.truthFeet = footMetrics(*in.model, t, *in.scene);
+  }
+  std::printf(
+      "G-MPJPE mm: IMU %.1f  fit %.1f  ICP %.1f | fit %.2f s, ICP %.2f s | skating m/s IMU %.3f "
+      "fit %.3f truth %.3f | penetration mm IMU %.1f fit %.1f truth %.1f\n",
+      fig.imu, fig.fit, fig.icp, fig.fitSeconds, fig.icpSeconds, fig.imuFeet.skatingSpeed,
+      fig.fitFeet.skatingSpeed, fig.truthFeet.skatingSpeed, 1000 * fig.imuFeet.penetrationMean,
+      1000 * fig.fitFeet.penetrationMean, 1000 * fig.truthFeet.penetrationMean);
+  return fig;
+}
+
+// The options under test: defaults, or a preset named by S4D_FIT_PRESET (for tuning by hand).
+FitOptions testOptions() {
+  const char* preset = std::getenv("S4D_FIT_PRESET");
+  return preset ? readFitPreset(preset) : FitOptions{};
+}
+
+class GeneratedFit : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("fitgen");
+    NullJobContext job;
+    synth::generateCapture(synth::lightSynthOptions(6), dir_->path(), job);
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static const fs::path& seq() { return dir_->path(); }
+  static test::TempDir* dir_;
+};
+test::TempDir* GeneratedFit::dir_ = nullptr;
+
+TEST_F(GeneratedFit, LoaderReadsLabelsAndSceneMap) {
+  NullJobContext job;
+  const FitInput in = loadFitInput(seq(), {}, job);
+  EXPECT_EQ(in.frames.size(), 120u);
+  ASSERT_TRUE(in.scene);
+  EXPECT_GT(in.scene->size(), 500u);  // the 6 s script stays on one spot
+  std::size_t withPoints = 0;
+  for (const auto& f : in.frames) withPoints += f.humanPoints.size() > 5;
+  EXPECT_GT(withPoints, 100u);
+  EXPECT_NEAR(in.frames[1].time - in.frames[0].time, 0.05, 1e-6);
+}
+
+TEST_F(GeneratedFit, JointFitHalvesImuErrorAndBeatsIcp) {
+  const Figures f = measure(seq(), testOptions());
+  EXPECT_LE(f.fit, 0.5 * f.imu);
+  EXPECT_LT(f.fit, f.icp);
+  EXPECT_LT(f.fitSeconds, 5.0 * 1.2);  // 120 frames; the budget is 5 s per 100
+}
+
+TEST_F(GeneratedFit, FitReducesFootSkatingAndPenetration) {
+  const Figures f = measure(seq(), testOptions());
+  EXPECT_LT(f.fitFeet.skatingSpeed, f.imuFeet.skatingSpeed);
+  EXPECT_LE(f.fitFeet.penetrationMean, f.imuFeet.penetrationMean);
+}
+
+TEST_F(GeneratedFit, SegmentsJoinWithoutSteps) {
+  NullJobContext job;
+  const FitInput in = loadFitInput(seq(), {}, job);
+  FitOptions o;
+  o.segmentFrames = 40;
+  o.overlapFrames = 8;
+  const SequenceFitResult r = fitSequence(in, 0, 119, o, job);
+  ASSERT_GE(r.segments.size(), 3u);
+  // The largest frame-to-frame step of the joined motion stays near walking speed.
+  double maxStep = 0;
+  for (std::size_t i = 1; i < r.trans.size(); ++i)
+    maxStep = std::max(maxStep, (r.trans[i] - r.trans[i - 1]).norm());
+  EXPECT_LT(maxStep, 0.15);
+}
+
+TEST_F(GeneratedFit, CancelledSequenceFitThrows) {
+  NullJobContext plain;
+  const FitInput in = loadFitInput(seq(), {}, plain);
+  CancellableJobContext job;
+  job.cancel();
+  EXPECT_THROW(fitSequence(in, 0, 119, FitOptions{}, job), Cancelled);
+}
+
+TEST(FitInputLoader, MissingOrBrokenLabelsNameTheFile) {
+  test::TempDir dir("fitbad");
+  NullJobContext job;
+  EXPECT_THROW(loadFitInput(dir.path(), {}, job), FormatError);
+  {
+    std::FILE* f = std::fopen((dir / "seqx_labels.pkl").c_str(), "wb");
+    std::fputs("\x80\x04garbage", f);
+    std::fclose(f);
+  }
+  try {
+    loadFitInput(dir.path(), {}, job);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("seqx_labels.pkl"), std::string::npos) << e.what();
+  }
+}
+
+// Accuracy on several seeds (run by hand: --gtest_also_run_disabled_tests).
+TEST(GeneratedFitSeeds, DISABLED_ThreeSeeds) {
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    test::TempDir dir("fitseed");
+    synth::SynthOptions o = synth::lightSynthOptions(
+        std::getenv("S4D_FIT_SECONDS") ? std::atof(std::getenv("S4D_FIT_SECONDS")) : 10.0);
+    o.seed = seed;
+    NullJobContext job;
+    synth::generateCapture(o, dir.path(), job);
+    std::printf("seed %d: ", static_cast<int>(seed));
+    const Figures f = measure(dir.path(), testOptions());
+    EXPECT_LE(f.fit, 0.5 * f.imu);
+    EXPECT_LT(f.fit, f.icp);
+  }
+}
+
+}  // namespace
+}  // namespace s4d::fit

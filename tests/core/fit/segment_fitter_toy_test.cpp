@@ -1,0 +1,145 @@
+#include <gtest/gtest.h>
+
+#include "core/base/error.h"
+#include "core/fit/frame_geometry.h"
+#include "core/fit/segment_fitter.h"
+#include "fit_test_helpers.h"
+
+namespace s4d::fit {
+namespace {
+
+using testing::jointsOf;
+using testing::walkingInput;
+
+// Mean world joint distance (m) between a result and the truth poses/trans.
+double meanJointError(const FitInput& in, const FitResult& r, const std::vector<SmplPose>& poses,
+                      const std::vector<Eigen::Vector3d>& trans) {
+  double sum = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const JointMatrix a = jointsOf(in, r.poses[i], r.trans[i]);
+    const JointMatrix b = jointsOf(in, poses[r.first + i], trans[r.first + i]);
+    sum += (a - b).rowwise().norm().mean();
+  }
+  return sum / r.size();
+}
+
+FitOptions fastOptions() {
+  FitOptions o;
+  o.threads = 1;
+  return o;
+}
+
+TEST(SegmentFitterToy, TruthStaysPut) {
+  const FitInput in = walkingInput(20, 1.0);
+  std::vector<SmplPose> poses;
+  std::vector<Eigen::Vector3d> trans;
+  for (const auto& f : in.frames) poses.push_back(f.imuPose), trans.push_back(f.imuTrans);
+  NullJobContext job;
+  const FitResult r = fitSegment(in, 0, 19, fastOptions(), job);
+  ASSERT_EQ(r.size(), 20u);
+  EXPECT_LT(meanJointError(in, r, poses, trans), 0.002);
+  for (const double d : r.frameDataRms) EXPECT_LT(d, 0.005);
+  EXPECT_GT(r.iterations, 0);
+}
+
+TEST(SegmentFitterToy, RecoversTranslationOffset) {
+  FitInput in = walkingInput(20, 1.0);
+  std::vector<SmplPose> poses;
+  std::vector<Eigen::Vector3d> trans;
+  const Eigen::Vector3d offset(0.08, -0.05, 0.03);
+  for (auto& f : in.frames) {
+    poses.push_back(f.imuPose);
+    trans.push_back(f.imuTrans);
+    f.imuTrans += offset;  // the IMU is off; the human points are true
+  }
+  NullJobContext job;
+  const FitResult r = fitSegment(in, 0, 19, fastOptions(), job);
+  for (std::size_t i = 0; i < r.size(); ++i)
+    EXPECT_LT((r.trans[i] - trans[i]).norm(), 0.01) << "frame " << i;
+  EXPECT_LT(meanJointError(in, r, poses, trans), 0.01);
+  EXPECT_LT(r.final.meshToPoints, 0.1 * r.initial.meshToPoints);
+}
+
+TEST(SegmentFitterToy, SmoothnessReducesAccelerationOfNoisyLine) {
+  FitInput in = walkingInput(40, 1.0);
+  std::srand(7);
+  for (auto& f : in.frames) {
+    f.humanPoints.clear();  // no data: smoothness and priors only
+    f.imuTrans += 0.02 * Eigen::Vector3d::Random();
+  }
+  FitOptions o = fastOptions();
+  o.wPriorVelocity = 0;  // the noisy IMU steps would keep the noise
+  o.wTrans = 100;
+  o.iterations = 50;
+  o.outerRounds = 1;
+  NullJobContext job;
+  const FitResult r = fitSegment(in, 0, 39, o, job);
+  const auto accel = [](const std::vector<Eigen::Vector3d>& t) {
+    double s = 0;
+    for (std::size_t i = 1; i + 1 < t.size(); ++i)
+      s += (t[i - 1] - 2 * t[i] + t[i + 1]).squaredNorm();
+    return std::sqrt(s / (t.size() - 2));
+  };
+  std::vector<Eigen::Vector3d> imu;
+  for (const auto& f : in.frames) imu.push_back(f.imuTrans);
+  EXPECT_LT(accel(r.trans), 0.1 * accel(imu));
+  EXPECT_LT(r.final.smoothTrans, 0.1 * r.initial.smoothTrans);
+}
+
+TEST(SegmentFitterToy, StableFeetOnKnownMotion) {
+  // Standing still for 10 frames, then walking at 1 m/s: feet stable, then not.
+  FitInput in = walkingInput(20, 1.0, 0.05);
+  for (int i = 0; i < 20; ++i) in.frames[i].imuTrans.x() = i < 10 ? 0.0 : (i - 9) * 0.05;
+  NullJobContext job;
+  const BodyGeometry g = computeBodyGeometry(in, 0, 19, FitOptions{}, job);
+  for (int i = 0; i < 9; ++i)
+    for (int s = 0; s < 4; ++s) EXPECT_TRUE(g.frames[i].footStable[s]) << i << " " << s;
+  for (int i = 10; i < 20; ++i)
+    for (int s = 0; s < 4; ++s) EXPECT_FALSE(g.frames[i].footStable[s]) << i << " " << s;
+  for (int s = 0; s < 4; ++s) EXPECT_FALSE(g.frames[0].footOffsets[s].empty());
+}
+
+TEST(SegmentFitterToy, BadRangeAndOptions) {
+  const FitInput in = walkingInput(5, 1.0, 0.05);
+  NullJobContext job;
+  EXPECT_THROW(fitSegment(in, 3, 7, FitOptions{}, job), InvalidArgument);
+  EXPECT_THROW(fitSegment(in, 3, 2, FitOptions{}, job), InvalidArgument);
+  FitOptions bad;
+  bad.iterations = 0;
+  EXPECT_THROW(fitSegment(in, 0, 4, bad, job), InvalidArgument);
+  FitInput nan = in;
+  nan.frames[2].imuTrans.x() = std::nan("");
+  EXPECT_THROW(fitSegment(nan, 0, 4, FitOptions{}, job), InvalidArgument);
+}
+
+TEST(SegmentFitterToy, CancelStopsTheSolve) {
+  const FitInput in = walkingInput(10, 1.0, 0.05);
+  CancellableJobContext job;
+  job.cancel();
+  EXPECT_THROW(fitSegment(in, 0, 9, FitOptions{}, job), Cancelled);
+}
+
+// Cancels once `after` progress reports have arrived (inside the Ceres iterations).
+class CancelAfter : public JobContext {
+ public:
+  explicit CancelAfter(int after) : after_(after) {}
+  void reportProgress(double, std::string_view stage) override {
+    ++reports_;
+    if (stage == "fitting") ++fitting_;
+  }
+  bool isCancelled() const override { return reports_ >= after_; }
+  int fitting() const { return fitting_; }
+
+ private:
+  int after_, reports_ = 0, fitting_ = 0;
+};
+
+TEST(SegmentFitterToy, CancelDuringIterations) {
+  const FitInput in = walkingInput(10, 1.0, 0.05);
+  CancelAfter job(12);  // 10 geometry reports, then two iterations
+  EXPECT_THROW(fitSegment(in, 0, 9, FitOptions{}, job), Cancelled);
+  EXPECT_GE(job.fitting(), 1);
+}
+
+}  // namespace
+}  // namespace s4d::fit
