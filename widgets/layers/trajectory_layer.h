@@ -40,7 +40,7 @@ class TrajectoryLayer {
   QColor colour() const { return colour_; }
   void setVisible(bool visible);
   bool visible() const;
-  vtkScalarBarActor* scalarBar() const { return bar_; }
+  vtkScalarBarActor* scalarBar() const;
   int currentIndex() const { return current_; }
   std::size_t size() const { return positions_.size(); }
 
