@@ -14,8 +14,11 @@
 #include "core/commands/command.h"
 #include "core/labels/labels.h"
 #include "core/pointcloud/lidar_frame_folder.h"
+#include "core/points/human_point_edits.h"
 #include "core/points/human_points_metrics.h"
 #include "core/points/sequence_human_segmenter.h"
+#include "core/project/annotation_kinds.h"
+#include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 
 namespace s4d::cli {
@@ -24,13 +27,16 @@ namespace {
 const char* kUsage =
     "segment SEQ [--out FILE] [--json] [--first N] [--last N] [--at X,Y,Z] [--worst N]\n"
     "            [--crop-radius M] [--cluster-tolerance M] [--min-points N]\n"
+    "            [--project FILE | --no-edits]\n"
     "  Segments the performer's points in each LiDAR frame of sequence folder SEQ: crop around\n"
     "  the predicted body (previous frame, moved by the IMU motion of <seq>_labels.pkl), ground\n"
     "  removal, Euclidean clustering, validity rules. Writes SEQ/<seq>_human_points.json (or\n"
     "  --out FILE). --at gives the performer's position in the first frame (needed without a\n"
     "  label file). With SEQ/ground_truth/human_points.json prints precision and recall\n"
     "  (micro-averaged over frames; invalid frames count as empty) and the --worst N frames\n"
-    "  (default 5).";
+    "  (default 5). The annotator's per-frame edits (human.points: removed and added points,\n"
+    "  invalid marks) in SEQ/<seq>.s4dproj (or --project FILE) are applied on top, unless\n"
+    "  --no-edits.";
 
 Eigen::Vector3d parsePoint(const std::string& text) {
   std::stringstream ss(text);
@@ -43,18 +49,53 @@ Eigen::Vector3d parsePoint(const std::string& text) {
 
 nlohmann::json frameScoreJson(const points::HumanPointsFrameScore& s,
                               const points::SequenceSegmentation& result) {
-  nlohmann::json j = {{"frame_id", s.frameId},           {"precision", s.precision},
-                      {"recall", s.recall},              {"true_positives", s.truePositives},
-                      {"false_positives", s.falsePositives}, {"false_negatives", s.falseNegatives}};
+  nlohmann::json j = {{"frame_id", s.frameId},
+                      {"precision", s.precision},
+                      {"recall", s.recall},
+                      {"true_positives", s.truePositives},
+                      {"false_positives", s.falsePositives},
+                      {"false_negatives", s.falseNegatives}};
   for (const auto& f : result.frames)
     if (f.frameId == s.frameId && !f.segment.reason.empty()) j["reason"] = f.segment.reason;
   return j;
+}
+
+// Applies the project's human.points frame items (track 0) to the result; returns how many
+// frames were edited. No project file: nothing to apply.
+std::size_t applyProjectEdits(const SequenceLayout& layout, const ArgParser& args,
+                              points::SequenceSegmentation& result) {
+  const std::filesystem::path file = args.has("project")
+                                         ? std::filesystem::path(args.get("project"))
+                                         : layout.defaultProjectFile();
+  if (!std::filesystem::is_regular_file(file)) {
+    if (args.has("project")) throw FormatError(file.string(), "no such project file");
+    return 0;
+  }
+  ProjectOpenOptions open;
+  open.createIfMissing = false;
+  ProjectStore store(file, open);
+  std::size_t edited = 0;
+  for (const FrameItem& item : store.trackItems(annotation_kinds::kHumanPointEdit, 0)) {
+    for (auto& f : result.frames) {
+      if (f.frameId != item.frame) continue;
+      const bool wasValid = f.segment.valid;
+      f.segment = points::applyHumanPointEdits(
+          f.segment, item.value,
+          file.string() + ": human.points frame " + std::to_string(item.frame));
+      if (wasValid && !f.segment.valid) --result.validFrames;
+      ++edited;
+    }
+  }
+  result.totalIndices = 0;
+  for (const auto& f : result.frames) result.totalIndices += f.segment.indices.size();
+  return edited;
 }
 
 int runSegment(CommandContext& ctx) {
   ArgParser args;
   args.flag("json").option("out").option("first").option("last").option("at").option("worst");
   args.option("crop-radius").option("cluster-tolerance").option("min-points");
+  args.option("project").flag("no-edits");
   args.parse(ctx.args, 1, 1);
   points::SequenceSegmentationOptions options;
   options.firstFrame = args.getInt("first", 0);
@@ -86,12 +127,14 @@ int runSegment(CommandContext& ctx) {
   }
 
   const auto start = std::chrono::steady_clock::now();
-  const points::SequenceSegmentation result =
-      points::segmentSequence(folder, guide, options, ctx.job);
+  points::SequenceSegmentation result = points::segmentSequence(folder, guide, options, ctx.job);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::filesystem::path out =
-      args.has("out") ? std::filesystem::path(args.get("out")) : points::humanPointsPath(layout.root);
+  if (args.has("project") && args.has("no-edits"))
+    throw UsageError("--project and --no-edits exclude each other");
+  const std::size_t edited = args.has("no-edits") ? 0 : applyProjectEdits(layout, args, result);
+  const std::filesystem::path out = args.has("out") ? std::filesystem::path(args.get("out"))
+                                                    : points::humanPointsPath(layout.root);
   points::writeHumanPoints(out, result.asFileFrames());
 
   std::optional<points::HumanPointsScore> score;
@@ -107,6 +150,7 @@ int runSegment(CommandContext& ctx) {
                         {"frames", result.frames.size()},
                         {"valid_frames", result.validFrames},
                         {"points", result.totalIndices},
+                        {"edited_frames", edited},
                         {"seconds", seconds},
                         {"ms_per_frame", msPerFrame},
                         {"out", out.string()}};
@@ -127,14 +171,16 @@ int runSegment(CommandContext& ctx) {
   }
   ctx.out << layout.name << ": " << result.frames.size() << " frames, " << result.validFrames
           << " valid, " << result.totalIndices << " human points in " << seconds << " s ("
-          << msPerFrame << " ms/frame)\n";
+          << msPerFrame << " ms/frame)";
+  if (edited) ctx.out << ", " << edited << " frames edited by the annotator";
+  ctx.out << "\n";
   if (score) {
     ctx.out << "vs ground truth (" << score->frames << " frames): precision " << score->precision
             << ", recall " << score->recall << " (tp " << score->truePositives << ", fp "
             << score->falsePositives << ", fn " << score->falseNegatives << ")\n";
     for (const auto& s : worst) {
-      ctx.out << "  frame " << s.frameId << ": precision " << s.precision << ", recall "
-              << s.recall << " (fp " << s.falsePositives << ", fn " << s.falseNegatives << ")";
+      ctx.out << "  frame " << s.frameId << ": precision " << s.precision << ", recall " << s.recall
+              << " (fp " << s.falsePositives << ", fn " << s.falseNegatives << ")";
       const auto& f = result.frames;
       for (const auto& x : f)
         if (x.frameId == s.frameId && !x.segment.reason.empty()) ctx.out << " " << x.segment.reason;
