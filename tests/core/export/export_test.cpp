@@ -19,6 +19,7 @@
 #include "core/export/tracks_export.h"
 #include "core/formats/mot_text.h"
 #include "core/formats/trajectory_io.h"
+#include "core/labels/labels.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/video/video_reader.h"
@@ -93,6 +94,20 @@ print("OK", N, T, len(missing))
   EXPECT_NE(res.output.find("OK"), std::string::npos) << res.output;
 }
 
+TEST(ExportLabels, ExportedLabelsServeAsAReferenceOfTheirOwnMotion) {
+  test::TempDir dir("exround");
+  run(dir / "out", "labels");
+  const auto in = loadExportInputs(test::generatedSequence());
+  const FramedMotion ref = readReferenceMotion(in.sequence->layout(),
+                                               (dir / "out" / "seq001_synth_labels.pkl").string());
+  ASSERT_EQ(ref.motion.size(), in.motion.motion.size());
+  const FramedMotion est{in.motion.motion, in.labels.frameNum, "current"};
+  const auto r = evaluateMotion(test::proceduralModel(), est, ref, {});
+  EXPECT_NEAR(r.globalMpjpe.max, 0.0, 1e-9);
+  EXPECT_NEAR(r.ate.statistics.max, 0.0, 1e-12);
+  EXPECT_NEAR(r.rpe.statistics.max, 0.0, 1e-12);
+}
+
 // A copy of the sequence with a segmentation file, a project holding an accepted fit, track
 // boxes, the performer mark and human-point edits.
 struct EditedSequence {
@@ -123,6 +138,15 @@ struct EditedSequence {
       store.putFrameItem(ak::kTrackBox, 3, f, R"({"box":[200,30,240,120],"conf":0.5})");
     }
     store.put(ak::kPerformerTrack, "performer", R"({"track":7})");
+    // Calibration in the project overrides the labels' RGB_info.
+    store.put(ak::kIntrinsics, "camera",
+              R"({"fx":300,"fy":301,"cx":160,"cy":90,"width":320,"height":180,)"
+              R"("dist":[0.01,0,0,0,0]})");
+    const Eigen::Matrix4d l2c =
+        labels::readLabels(seq / "seq001_synth_labels.pkl").rgbInfo->lidarToCamera;
+    nlohmann::json m = nlohmann::json::array();
+    for (int i = 0; i < 16; ++i) m.push_back(l2c(i / 4, i % 4) + (i == 3 ? 0.1 : 0.0));
+    store.put(ak::kExtrinsics, "lidar2cam", nlohmann::json{{"matrix", m}}.dump());
     const auto& idx5 = segmentation[5]["indices"];
     store.putFrameItem(ak::kHumanPointEdit, 0, 5,
                        nlohmann::json{{"removed", {idx5[0]}}, {"added", {{1.0, 2.0, 3.0}}}}.dump());
@@ -167,6 +191,30 @@ TEST(ExportLabels, ProjectEditsSegmentationAndPerformerTrackAreExported) {
     } else {
       EXPECT_FALSE(b) << f;
     }
+  }
+  // Calibration of the project: RGB_info and every cam_pose use it.
+  ASSERT_TRUE(out.rgbInfo);
+  EXPECT_DOUBLE_EQ(out.rgbInfo->camera.fx, 300);
+  EXPECT_DOUBLE_EQ(out.rgbInfo->camera.dist[0], 0.01);
+  EXPECT_NEAR(out.rgbInfo->lidarToCamera(0, 3), in.labels.rgbInfo->lidarToCamera(0, 3) + 0.1,
+              1e-12);
+  const auto& traj = in.labels.firstPerson.lidarTraj;
+  for (std::size_t j = 0; j < out.rgbFrames->camPose.size(); j += 23) {
+    const double t = out.rgbFrames->lidarTstamps[j];
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < traj.size(); ++i)
+      if (std::abs(traj[i][8] - t) < std::abs(traj[best][8] - t)) best = i;
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond(traj[best][7], traj[best][4], traj[best][5], traj[best][6])
+            .normalized()
+            .toRotationMatrix()
+            .transpose();
+    Eigen::Matrix4d w2l = Eigen::Matrix4d::Identity();
+    w2l.topLeftCorner<3, 3>() = r;
+    w2l.topRightCorner<3, 1>() = -r * Eigen::Vector3d(traj[best][1], traj[best][2], traj[best][3]);
+    EXPECT_LT((*out.rgbFrames->camPose[j] - out.rgbInfo->lidarToCamera * w2l).cwiseAbs().maxCoeff(),
+              1e-12)
+        << j;
   }
   // Tracks come from the project: both tracks, parsed back from MOT text.
   test::TempDir out2("exedit-out");
