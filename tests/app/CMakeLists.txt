@@ -10,3 +10,10 @@ set_tests_properties(test_main_window PROPERTIES LABELS "gui;app" TIMEOUT 600)
 add_test(NAME test_headless_cli COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
          bash ${CMAKE_CURRENT_SOURCE_DIR}/test_headless_cli.sh $<TARGET_FILE:sloper4d-studio> ${CMAKE_BINARY_DIR}/test-tmp/cli)
 set_tests_properties(test_headless_cli PROPERTIES LABELS "app;cli" TIMEOUT 600)
+
+add_executable(test_review_panes test_review_panes.cpp)
+set_target_properties(test_review_panes PROPERTIES AUTOMOC ON)
+target_link_libraries(test_review_panes PRIVATE s4d_app s4d_testsupport Qt6::Test)
+add_test(NAME test_review_panes COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
+         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_review_panes>)
+set_tests_properties(test_review_panes PROPERTIES LABELS "gui;app" TIMEOUT 600)
