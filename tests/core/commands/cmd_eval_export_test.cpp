@@ -166,10 +166,13 @@ TEST(CmdEval, GroundTruthReferenceGivesTheDocumentedKeys) {
       EXPECT_TRUE(j[k].contains(s)) << k << "." << s;
   EXPECT_EQ(j["frames"]["paired"], j["frames"]["estimate"]);
   EXPECT_EQ(j["alignment"], "none");
-  // Sim(3) alignment can only lower the ATE.
-  const auto sim =
-      runJson("eval", {sequence().string(), "--reference", "ground_truth", "--align", "sim3"});
-  EXPECT_LE(sim["ate"]["rmse"].get<double>(), j["ate"]["rmse"].get<double>() + 1e-12);
+  // The 6 s performer only jumps in place: the pelvis path is a line, no similarity is
+  // defined, and eval says so as bad input naming the estimate.
+  std::string bad;
+  EXPECT_EQ(
+      run("eval", {sequence().string(), "--reference", "ground_truth", "--align", "sim3"}, bad),
+      kExitBadInput);
+  EXPECT_NE(bad.find("current motion of seq001_synth"), std::string::npos) << bad;
   std::string text;
   EXPECT_EQ(run("eval", {sequence().string(), "--reference", "ground_truth"}, text), kExitOk);
   EXPECT_NE(text.find("G-MPJPE"), std::string::npos) << text;
