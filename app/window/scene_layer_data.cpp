@@ -1,0 +1,170 @@
+#include "app/window/scene_layer_data.h"
+
+#include <cstdlib>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+
+#include "core/base/error.h"
+#include "core/base/log.h"
+#include "core/body/procedural_body.h"
+#include "core/labels/labels.h"
+#include "core/npz/npz.h"
+#include "core/pointcloud/scene_lod.h"
+#include "core/sequence/sequence.h"
+
+namespace s4d::app {
+namespace {
+
+std::shared_ptr<const BodyModel> loadBodyModel(const SceneLayerDataOptions& options) {
+  std::filesystem::path path = options.bodyModel;
+  if (path.empty())
+    if (const char* env = std::getenv("S4D_SMPL_MODEL")) path = env;
+  if (!path.empty()) return std::make_shared<const BodyModel>(BodyModel::load(path));
+  return std::make_shared<const BodyModel>(makeProceduralBodyModel());
+}
+
+// The frame id of each LiDAR frame: from the trajectory when it covers every frame.
+std::vector<std::int64_t> lidarFrameIds(const Sequence& seq) {
+  const auto& traj = seq.lidarTrajectory();
+  std::vector<std::int64_t> ids(seq.lidarFrameCount());
+  const bool fromTraj = traj.size() == ids.size();
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    ids[i] = fromTraj && traj[i].frameId >= 0 ? traj[i].frameId : static_cast<std::int64_t>(i);
+  return ids;
+}
+
+void readLabelParts(const Sequence& seq, const BodyModel& model, SceneLayerData& out) {
+  const labels::Labels lab = labels::readLabels(seq.layout().labels);
+  const std::vector<std::int64_t> ids = lidarFrameIds(seq);
+  std::unordered_map<std::int64_t, int> rowOfId;
+  for (std::size_t r = 0; r < lab.frameNum.size(); ++r)
+    rowOfId[lab.frameNum[r]] = static_cast<int>(r);
+  const SmplMotion& m = lab.secondPerson.motion;
+  if (!m.poses.empty()) {
+    out.imu.motion = m;
+    out.imu.row.assign(ids.size(), -1);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      if (auto it = rowOfId.find(ids[i]);
+          it != rowOfId.end() && it->second < static_cast<int>(m.poses.size()))
+        out.imu.row[i] = it->second;
+    out.imu.shaped = shapeBody(model, m.betas);
+    const auto& times = seq.lidarTimes();
+    out.performerIndex.assign(ids.size(), -1);
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const int r = out.imu.row[i];
+      if (r < 0 || r >= static_cast<int>(m.trans.size())) continue;
+      TimedPose p;
+      p.time = i < times.size() ? times[i] : static_cast<double>(i);
+      p.translation =
+          m.trans[static_cast<std::size_t>(r)] + out.imu.shaped->joints.row(0).transpose();
+      p.frameId = static_cast<int>(ids[i]);
+      out.performerIndex[i] = static_cast<int>(out.performerTrajectory.size());
+      out.performerTrajectory.push_back(p);
+    }
+  }
+  std::unordered_map<std::int64_t, std::size_t> indexOfId;
+  for (std::size_t i = 0; i < ids.size(); ++i) indexOfId[ids[i]] = i;
+  out.humanPoints.assign(ids.size(), {});
+  const auto& sp = lab.secondPerson;
+  for (std::size_t k = 0; k < sp.pointFrame.size() && k < sp.pointClouds.size(); ++k)
+    if (auto it = indexOfId.find(sp.pointFrame[k]); it != indexOfId.end())
+      out.humanPoints[it->second] = sp.pointClouds[k];
+  if (lab.rgbInfo) {
+    out.intrinsics = lab.rgbInfo->camera;
+    out.lidarToCamera = lab.rgbInfo->lidarToCamera;
+  }
+}
+
+void readTruth(const Sequence& seq, const BodyModel& model, SceneLayerData& out) {
+  const auto npz = seq.layout().groundTruthDir / "smpl_gt.npz";
+  if (seq.layout().groundTruthDir.empty() || !std::filesystem::exists(npz)) return;
+  out.truth.motion = readGroundTruthMotion(npz);
+  const std::size_t n = std::min(out.truth.motion.poses.size(), seq.lidarFrameCount());
+  out.truth.row.assign(seq.lidarFrameCount(), -1);
+  for (std::size_t i = 0; i < n; ++i) out.truth.row[i] = static_cast<int>(i);
+  out.truth.shaped = shapeBody(model, out.truth.motion.betas);
+}
+
+std::optional<VertexMatrix> skin(const BodyModel& model, const FrameMotion& m, int frame) {
+  const int r = m.rowAt(frame);
+  if (r < 0 || !m.shaped) return std::nullopt;
+  const auto row = static_cast<std::size_t>(r);
+  return evaluateFrame(model, *m.shaped, m.motion.poses[row], m.motion.trans[row], true).vertices;
+}
+
+}  // namespace
+
+SmplMotion readGroundTruthMotion(const std::filesystem::path& path) {
+  const NpzReader npz(path);
+  for (const char* key : {"poses", "trans", "betas"})
+    if (!npz.contains(key)) throw FormatError(path.string(), std::string("no array '") + key + "'");
+  const NpyArray poses = npz.read("poses"), trans = npz.read("trans"), betas = npz.read("betas");
+  poses.expectShape({-1, 72});
+  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
+  betas.expectShape({10});
+  poses.expectFinite();
+  trans.expectFinite();
+  betas.expectFinite();
+  SmplMotion m;
+  const std::vector<double> p = poses.toDoubles(), t = trans.toDoubles(), b = betas.toDoubles();
+  m.poses.resize(poses.dim(0));
+  m.trans.resize(poses.dim(0));
+  for (std::size_t k = 0; k < m.poses.size(); ++k) {
+    std::copy_n(p.begin() + 72 * k, 72, m.poses[k].begin());
+    m.trans[k] = Eigen::Vector3d(t[3 * k], t[3 * k + 1], t[3 * k + 2]);
+  }
+  std::copy_n(b.begin(), 10, m.betas.begin());
+  return m;
+}
+
+SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptions& options,
+                                  JobContext& job) {
+  SceneLayerData out;
+  auto attempt = [&out](const char* what, auto&& fn) {
+    try {
+      fn();
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& e) {
+      out.problems.push_back(std::string(what) + ": " + e.what());
+      log::warning(out.problems.back());
+    }
+  };
+  job.reportProgress(0.0, "body model");
+  attempt("body model", [&] { out.bodyModel = loadBodyModel(options); });
+  job.throwIfCancelled();
+  if (out.bodyModel && !seq.layout().labels.empty()) {
+    job.reportProgress(0.1, "labels");
+    attempt("labels", [&] { readLabelParts(seq, *out.bodyModel, out); });
+  }
+  if (out.bodyModel) attempt("ground truth", [&] { readTruth(seq, *out.bodyModel, out); });
+  job.throwIfCancelled();
+  if (options.loadSceneMap && !seq.layout().sceneMap.empty()) {
+    SubJobContext lodJob(job, 0.2, 1.0);
+    attempt("scene map", [&] {
+      out.sceneLod =
+          std::make_shared<const SceneLod>(openSceneLod(seq.layout().sceneMap, {}, lodJob));
+    });
+  }
+  job.reportProgress(1.0, "done");
+  return out;
+}
+
+BodyMeshes bodiesAt(const SceneLayerData& data, int frame) {
+  BodyMeshes out;
+  out.frame = frame;
+  if (!data.bodyModel) return out;
+  out.imu = skin(*data.bodyModel, data.imu, frame);
+  out.truth = skin(*data.bodyModel, data.truth, frame);
+  return out;
+}
+
+std::optional<Eigen::Matrix4d> cameraPoseAt(const SceneLayerData& data, const Trajectory& lidar,
+                                            int frame) {
+  if (!data.intrinsics || frame < 0 || frame >= static_cast<int>(lidar.size())) return std::nullopt;
+  const Eigen::Matrix4d lidarToWorld = lidar[static_cast<std::size_t>(frame)].isometry().matrix();
+  return Eigen::Matrix4d(data.lidarToCamera * lidarToWorld.inverse());
+}
+
+}  // namespace s4d::app

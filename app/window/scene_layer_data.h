@@ -1,0 +1,83 @@
+#pragma once
+// What the 3D view's layers show besides the LiDAR frame, gathered once per sequence off the
+// GUI thread (Qt-free): the scene map's levels of detail, the performer's IMU motion and
+// segmented points from the label file, the ground-truth motion of generated sequences, the
+// camera's intrinsics and extrinsics, and the body model to skin them with. Per frame,
+// bodiesAt() skins the motions (a few ms for an 8k-vertex body) and cameraPoseAt() gives
+// cam_pose. Missing parts are listed in `problems`; the rest still loads.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/base/job.h"
+#include "core/body/body_model.h"
+#include "core/body/lbs.h"
+#include "core/model/camera.h"
+#include "core/model/pose.h"
+#include "core/model/smpl_params.h"
+
+namespace s4d {
+class Sequence;
+struct SceneLod;
+}  // namespace s4d
+
+namespace s4d::app {
+
+struct SceneLayerDataOptions {
+  bool loadSceneMap = true;
+  // SMPL-layout body model (.npz); empty: $S4D_SMPL_MODEL, else the procedural body the
+  // synthetic generator uses (a stand-in for real captures without a model file).
+  std::filesystem::path bodyModel;
+};
+
+// A motion indexed by LiDAR frame: frame i has poses[row[i]] (row -1: no body there).
+struct FrameMotion {
+  SmplMotion motion;
+  std::vector<int> row;  // per LiDAR frame
+  std::optional<ShapedBody> shaped;
+  bool empty() const { return motion.poses.empty(); }
+  int rowAt(int frame) const {
+    return frame >= 0 && frame < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(frame)]
+                                                              : -1;
+  }
+};
+
+struct SceneLayerData {
+  std::shared_ptr<const SceneLod> sceneLod;  // null without a scene map
+  std::shared_ptr<const BodyModel> bodyModel;
+  FrameMotion imu;    // label file second_person pose + mocap_trans
+  FrameMotion truth;  // ground_truth/smpl_gt.npz (generated sequences)
+  // Per LiDAR frame: the performer's points (world), empty where none are labelled.
+  std::vector<std::vector<Eigen::Vector3f>> humanPoints;
+  std::optional<CameraIntrinsics> intrinsics;
+  Eigen::Matrix4d lidarToCamera = Eigen::Matrix4d::Identity();
+  Trajectory performerTrajectory;   // the IMU pelvis per LiDAR frame that has one (LiDAR times)
+  std::vector<int> performerIndex;  // per LiDAR frame: its pose in performerTrajectory, or -1
+  std::vector<std::string> problems;
+};
+
+// Throws only Cancelled; every other failure becomes a problem line.
+SceneLayerData loadSceneLayerData(const Sequence& sequence, const SceneLayerDataOptions& options,
+                                  JobContext& job);
+
+// Reads ground_truth/smpl_gt.npz (poses (N,72), trans (N,3), betas (10,)): FormatError naming
+// the file on missing arrays, wrong shapes or NaNs.
+SmplMotion readGroundTruthMotion(const std::filesystem::path& npz);
+
+struct BodyMeshes {
+  int frame = -1;
+  std::optional<VertexMatrix> imu, truth;
+};
+BodyMeshes bodiesAt(const SceneLayerData& data, int frame);
+
+// cam_pose (world -> OpenCV camera) = lidar2cam * world2lidar of that LiDAR frame's pose.
+std::optional<Eigen::Matrix4d> cameraPoseAt(const SceneLayerData& data, const Trajectory& lidar,
+                                            int frame);
+
+}  // namespace s4d::app

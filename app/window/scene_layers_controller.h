@@ -1,0 +1,124 @@
+#pragma once
+// Feeds the 3D view's layers beyond the LiDAR frame from the playhead: the scene map (LOD),
+// the performer's highlighted points, the SMPL bodies (IMU, fitted, ground truth), the
+// performer's trajectory, the camera frustum; owns the layer panel's state, the
+// follow-the-performer camera and the point picker. Sources load once per sequence on a
+// worker (loadSceneLayerData); bodies are skinned per frame on a second worker (newest frame
+// wins), so the GUI thread only copies vertices into the existing VTK arrays.
+
+#include <QObject>
+#include <QPointer>
+#include <QString>
+#include <QVector3D>
+#include <map>
+#include <memory>
+
+#include "app/window/scene_layer_data.h"
+
+class QAction;
+
+namespace s4d {
+class Sequence;
+class CancellableJobContext;
+}  // namespace s4d
+
+namespace s4d::ui {
+class ViewportWidget;
+class LayerPanel;
+class PointCloudLayer;
+class TrajectoryLayer;
+class SceneMapLayer;
+class BodyMeshLayer;
+class HumanPointsLayer;
+class CameraFrustumLayer;
+class ViewportPicker;
+class LatestRequestWorker;
+}  // namespace s4d::ui
+
+namespace s4d::app {
+
+class ActionRegistry;
+
+struct SceneLayerIds {
+  static inline const QString scene = "scene", lidar = "lidar", human = "human",
+                              imuBody = "body.imu", fittedBody = "body.fitted",
+                              truthBody = "body.truth", sensorTrajectory = "traj.sensor",
+                              performerTrajectory = "traj.performer", frustum = "frustum";
+};
+
+class SceneLayersController : public QObject {
+  Q_OBJECT
+ public:
+  // `lidar` and `sensorTrajectory` belong to the caller (SequenceViewController); `panel`
+  // may be null (tests).
+  SceneLayersController(ui::ViewportWidget* viewport, ui::LayerPanel* panel,
+                        ui::PointCloudLayer* lidar, ui::TrajectoryLayer* sensorTrajectory,
+                        QObject* parent = nullptr, SceneLayerDataOptions options = {});
+  ~SceneLayersController() override;
+
+  void setSequence(std::shared_ptr<const Sequence> sequence);
+  void clear();
+  void setFrame(int lidarFrame);  // the playhead moved
+
+  void setLayerVisible(const QString& id, bool visible);
+  bool layerVisible(const QString& id) const;
+  void setLayerColour(const QString& id, const QColor& colour);
+  void setLidarColourBy(int mode);  // PointCloudLayer::ColourBy as int
+  void setFollowPerformer(bool follow);
+  bool followPerformer() const { return follow_; }
+
+  // View actions (layer toggles, follow, colour-by) with their default shortcuts.
+  void registerActions(ActionRegistry& registry);
+
+  const SceneLayerData* data() const { return data_.get(); }
+  ui::SceneMapLayer* sceneMap() const { return scene_.get(); }
+  ui::HumanPointsLayer* humanPoints() const { return human_.get(); }
+  ui::BodyMeshLayer* imuBody() const { return imuBody_.get(); }
+  ui::BodyMeshLayer* fittedBody() const { return fittedBody_.get(); }
+  ui::BodyMeshLayer* truthBody() const { return truthBody_.get(); }
+  ui::TrajectoryLayer* performerTrajectory() const { return performerTraj_.get(); }
+  ui::CameraFrustumLayer* frustum() const { return frustum_.get(); }
+  ui::ViewportPicker* picker() const;
+  // Blocks until loading and skinning are idle (tests only), then delivers their results.
+  void waitForIdle();
+
+ signals:
+  void dataLoaded();
+  void bodiesShown(int frame);
+  void statusMessage(const QString& text, int timeoutMs);
+  void pointPicked(QVector3D point, QString layer);
+
+ private:
+  void onDataLoaded(std::shared_ptr<const SceneLayerData> data, qulonglong generation);
+  void onBodies(std::shared_ptr<const BodyMeshes> bodies, qulonglong generation);
+  void applyFrame();
+  void followTo(const Eigen::Vector3d& target);
+  void addPanelRows();
+  void requestRender();
+
+  ui::ViewportWidget* viewport_;
+  ui::LayerPanel* panel_;
+  ui::PointCloudLayer* lidar_;
+  ui::TrajectoryLayer* sensorTraj_;
+  SceneLayerDataOptions options_;
+  std::unique_ptr<ui::SceneMapLayer> scene_;
+  std::unique_ptr<ui::HumanPointsLayer> human_;
+  std::unique_ptr<ui::BodyMeshLayer> imuBody_, fittedBody_, truthBody_;
+  std::unique_ptr<ui::TrajectoryLayer> performerTraj_;
+  std::unique_ptr<ui::CameraFrustumLayer> frustum_;
+  QPointer<ui::ViewportPicker> picker_;  // a child of the viewport
+  std::unique_ptr<ui::LatestRequestWorker> loadWorker_, bodyWorker_;
+  std::shared_ptr<CancellableJobContext> loadJob_;
+  std::shared_ptr<const Sequence> sequence_;
+  std::shared_ptr<const SceneLayerData> data_;
+  std::map<QString, bool> visible_;
+  std::map<QString, QAction*> toggles_;
+  qulonglong generation_ = 0;
+  int frame_ = -1;
+  int lidarColourBy_ = 0;
+  bool follow_ = false;
+  bool hasFollowAnchor_ = false;
+  Eigen::Vector3d followAnchor_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace s4d::app
