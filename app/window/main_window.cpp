@@ -18,6 +18,7 @@
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
 #include "app/window/review_panes_controller.h"
+#include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
 #include "core/base/version.h"
@@ -25,6 +26,7 @@
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/panels/inspector_panel.h"
+#include "widgets/panels/layer_panel.h"
 #include "widgets/panels/log_panel.h"
 #include "widgets/timeline/playback_controller.h"
 #include "widgets/timeline/timeline_widget.h"
@@ -45,7 +47,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   createMenus();
   actions_->loadUserShortcuts();
   sequenceView_ = new SequenceViewController(
-      StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_}, this);
+      StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_, findChild<ui::LayerPanel*>("layerPanel")},
+      this);
+  sequenceView_->sceneLayers()->registerActions(*actions_);
+  actions_->loadUserShortcuts();  // again, for the layer actions just added
+  connect(sequenceView_->sceneLayers(), &SceneLayersController::statusMessage, this,
+          [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   reviewPanes_ = new ReviewPanesController(this, actions_, jobs_, sequenceView_,
                                            StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
@@ -89,6 +96,7 @@ void MainWindow::createPanes() {
   dock(tr("Timeline"), "timelineDock", timeline_, Qt::BottomDockWidgetArea);
   inspector_ = new ui::InspectorPanel(this);
   dock(tr("Inspector"), "inspectorDock", inspector_, Qt::LeftDockWidgetArea);
+  dock(tr("Layers"), "layersDock", new ui::LayerPanel(this), Qt::LeftDockWidgetArea);
   logPanel_ = new ui::LogPanel(this);
   auto* logDock = dock(tr("Log"), "logDock", logPanel_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("timelineDock"), logDock);

@@ -4,6 +4,7 @@
 #include <QMetaObject>
 
 #include "core/overlay/overlay_sources.h"
+#include "app/window/scene_layers_controller.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/common/latest_request_worker.h"
@@ -22,6 +23,8 @@ SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject
     : QObject(parent), panes_(panes), cloudWorker_(std::make_unique<ui::LatestRequestWorker>()) {
   lidarLayer_ = std::make_unique<ui::PointCloudLayer>(panes_.viewport->renderer(), tr("LiDAR frame"));
   trajectoryLayer_ = std::make_unique<ui::TrajectoryLayer>(panes_.viewport->renderer(), QColor(250, 200, 60));
+  sceneLayers_ = std::make_unique<SceneLayersController>(panes_.viewport, panes_.layers, lidarLayer_.get(),
+                                                         trajectoryLayer_.get());
   connect(panes_.playback, &ui::PlaybackController::currentFrameChanged, this,
           &SequenceViewController::onFrameChanged);
   connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback, &ui::PlaybackController::seekTime);
@@ -65,6 +68,7 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
     panes_.video->setMessage(videoProblem.isEmpty() ? tr("This sequence has no video") : videoProblem);
   }
   trajectoryLayer_->setTrajectory(sequence_->lidarTrajectory());
+  sceneLayers_->setSequence(sequence_);
   const auto& lt = sequence_->lidarTimes();
   clocks_ = defaultStreamClocks(nullptr, lt.empty() ? 0.0 : lt.front());
   buildTimelineLanes();
@@ -81,6 +85,7 @@ void SequenceViewController::clear() {
   video_.reset();
   sequence_.reset();
   lidarLayer_->clear();
+  sceneLayers_->clear();
   trajectoryLayer_->setTrajectory({});
   wantedVideoFrame_ = wantedLidarFrame_ = -1;
   cameraInitialized_ = false;
@@ -124,6 +129,7 @@ void SequenceViewController::onFrameChanged(int frame, double time) {
     cloudWorker_->request(frame);
   }
   trajectoryLayer_->setCurrentIndex(frame);
+  sceneLayers_->setFrame(frame);
   if (video_) {
     wantedVideoFrame_ = videoFrameForTime(time);
     if (wantedVideoFrame_ >= 0) video_->request(wantedVideoFrame_);

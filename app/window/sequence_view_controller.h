@@ -29,9 +29,12 @@ class PlaybackController;
 class PointCloudLayer;
 class TrajectoryLayer;
 class LatestRequestWorker;
+class LayerPanel;
 }  // namespace s4d::ui
 
 namespace s4d::app {
+
+class SceneLayersController;
 
 struct StudioPanes {
   ui::ViewportWidget* viewport = nullptr;
@@ -39,6 +42,7 @@ struct StudioPanes {
   ui::TimelineWidget* timeline = nullptr;
   ui::InspectorPanel* inspector = nullptr;
   ui::PlaybackController* playback = nullptr;
+  ui::LayerPanel* layers = nullptr;  // may be null
 };
 
 class SequenceViewController : public QObject {
@@ -72,6 +76,8 @@ class SequenceViewController : public QObject {
   int videoFrameForTime(double masterTime) const;
   ui::PointCloudLayer* lidarLayer() const { return lidarLayer_.get(); }
   ui::TrajectoryLayer* trajectoryLayer() const { return trajectoryLayer_.get(); }
+  // Scene map, bodies, performer points, frustum, picking (fed from the playhead).
+  SceneLayersController* sceneLayers() const { return sceneLayers_.get(); }
   // Waits until the pending LiDAR load finished (tests only).
   void waitForLidarIdle();
 
@@ -92,6 +98,7 @@ class SequenceViewController : public QObject {
   std::unique_ptr<ui::PointCloudLayer> lidarLayer_;
   std::unique_ptr<ui::TrajectoryLayer> trajectoryLayer_;
   std::unique_ptr<ui::LatestRequestWorker> cloudWorker_;
+  std::unique_ptr<SceneLayersController> sceneLayers_;  // after the layers: goes first
   std::vector<double> bookmarks_;
   StreamClocks clocks_;
   LaneInputs laneExtras_;
