@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <unordered_map>
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -270,6 +272,10 @@ HumanSegment segmentHuman(const PointCloud& frame, const Eigen::Vector3d& predic
                           const HumanSegmentationOptions& o,
                           const std::optional<Eigen::Vector3d>& sensorPosition) {
   o.check();
+  // RANSAC finding no further plane is the normal end of the ground search, not an error for
+  // the console (PCL prints one per call otherwise).
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
   if (!predicted.allFinite())
     throw InvalidArgument("human segmentation: the predicted position is not finite");
   if (sensorPosition && !sensorPosition->allFinite())
