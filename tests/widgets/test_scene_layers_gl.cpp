@@ -1,0 +1,430 @@
+// The 3D view's layers on known scenes through the OpenGL backend (xcb, under xvfb-run):
+// each layer changes the pixels where it should and toggling it off restores the background;
+// the body mesh renders at its pose; picking returns the point under the cursor, snaps to it
+// from a few pixels away and ignores points behind the surface; a real mouse click selects.
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QMouseEvent>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "core/body/lbs.h"
+#include "core/body/procedural_body.h"
+#include "core/model/point_cloud.h"
+#include "core/pointcloud/ply.h"
+#include "core/pointcloud/scene_lod.h"
+#include "tests/support/test_support.h"
+#include "vtk_error_guard.h"
+#include "widgets/layers/body_mesh_layer.h"
+#include "widgets/layers/camera_frustum_layer.h"
+#include "widgets/layers/human_points_layer.h"
+#include "widgets/layers/scene_map_layer.h"
+#include "widgets/layers/trajectory_layer.h"
+#include "widgets/viewport/point_picker.h"
+#include "widgets/viewport/viewport_picker.h"
+#include "widgets/viewport/viewport_widget.h"
+#include "widgets/viewport/vtk_gl_widget.h"
+
+using s4d::ui::ViewportWidget;
+
+namespace {
+
+bool isBackground(QColor c) {
+  return c.red() < 30 && c.green() < 30 && c.blue() > 150;
+}
+
+// A 2 m x 2 m grid of points on z = 0, `step` apart.
+s4d::PointCloud grid(float step, float z = 0.0f) {
+  s4d::PointCloud c;
+  const int n = static_cast<int>(std::lround(1.0f / step));
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) c.xyz.emplace_back(i * step, j * step, z);
+  return c;
+}
+
+// Counts pixels that are not the background inside a rectangle of the image.
+int nonBackground(const QImage& img, QRect r) {
+  int n = 0;
+  r = r.intersected(img.rect());
+  for (int y = r.top(); y <= r.bottom(); ++y)
+    for (int x = r.left(); x <= r.right(); ++x) n += isBackground(img.pixelColor(x, y)) ? 0 : 1;
+  return n;
+}
+
+// The image pixel (Qt, top-left origin, physical pixels) of a world point.
+QPoint imagePixel(ViewportWidget* vp, const Eigen::Vector3d& w) {
+  const Eigen::Vector3d d = s4d::ui::worldToDisplay(vp->renderer(), w);
+  const int h = vp->renderer()->GetSize()[1];
+  return QPoint(static_cast<int>(std::lround(d.x())), h - 1 - static_cast<int>(std::lround(d.y())));
+}
+
+struct View {
+  QWidget window;
+  ViewportWidget* vp;
+  View() {
+    window.resize(400, 300);
+    vp = new ViewportWidget(&window);
+    vp->setGeometry(0, 0, 400, 300);
+    vtkRenderer* r = vp->renderer();
+    r->GradientBackgroundOff();
+    r->SetBackground(0.0, 0.0, 1.0);
+    window.show();
+  }
+  // Looks down at the origin from `height` metres (top view, +Y up on screen).
+  void lookDown(double height = 4.0) {
+    vtkCamera* cam = vp->renderer()->GetActiveCamera();
+    cam->SetFocalPoint(0, 0, 0);
+    cam->SetPosition(0, 0, height);
+    cam->SetViewUp(0, 1, 0);
+    vp->renderer()->ResetCameraClippingRange();
+  }
+  QImage render() {
+    vp->requestRender();
+    QTest::qWait(30);
+    return vp->grabImage();
+  }
+};
+
+}  // namespace
+
+class SceneLayersGlTest : public QObject {
+  Q_OBJECT
+ private:
+  CountingOutputWindow* vtkErrors_ = nullptr;
+
+ private slots:
+  void initTestCase() {
+    vtkErrors_ = installVtkErrorGuard();
+    QCOMPARE(QGuiApplication::platformName(), QString("xcb"));
+  }
+
+  void lodLevelFollowsTheBudget() {
+    QCOMPARE(s4d::ui::chooseLodLevel({1000, 400, 100}, 500), 1);
+    QCOMPARE(s4d::ui::chooseLodLevel({1000, 400, 100}, 5000), 0);
+    QCOMPARE(s4d::ui::chooseLodLevel({1000, 400, 100}, 50), 2);  // nothing fits: coarsest
+    QCOMPARE(s4d::ui::chooseLodLevel({}, 50), -1);
+  }
+
+  void sceneMapDrawsTheLevelInBudgetAndToggles() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    auto lod = std::make_shared<s4d::SceneLod>();
+    for (float step : {0.01f, 0.02f, 0.05f}) {
+      s4d::SceneLodLevel level;
+      level.voxelSize = step;
+      level.cloud = grid(step);
+      lod->levels.push_back(std::move(level));
+    }
+    s4d::ui::SceneMapLayerOptions options;
+    options.pointBudget = 12000;  // 0.01: 40401, 0.02: 10201, 0.05: 1681 points
+    options.pointSize = 3;
+    s4d::ui::SceneMapLayer layer(v.vp->renderer(), options);
+    layer.setLod(lod);
+    QCOMPARE(layer.level(), 1);
+    QCOMPARE(layer.pointCount(), lod->levels[1].cloud.size());
+    v.lookDown();
+    QImage img = v.render();
+    const QRect centre(img.width() / 2 - 20, img.height() / 2 - 20, 40, 40);
+    QVERIFY(nonBackground(img, centre) > 1200);  // the grid covers the centre
+    QVERIFY(nonBackground(img, QRect(0, 0, 10, 10)) == 0);
+    layer.setVisible(false);
+    img = v.render();
+    QCOMPARE(nonBackground(img, centre), 0);
+    layer.setVisible(true);
+    layer.setPointBudget(2000);
+    QCOMPARE(layer.level(), 2);
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  void bodyMeshRendersAtItsPoseAndToggles() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    s4d::ProceduralBodyOptions bodyOptions;
+    bodyOptions.gridSpacing = 0.05;
+    const s4d::BodyModel model = s4d::makeProceduralBodyModel(bodyOptions);
+    const s4d::ShapedBody shaped = s4d::shapeBody(model, {});
+    s4d::SmplPose pose{};
+    pose[0] = M_PI / 2;  // template Y-up -> world Z-up: stand the body upright
+    const Eigen::Vector3d trans(1.0, 0.0, 0.0);
+    const auto frame = s4d::evaluateFrame(model, shaped, pose, trans);
+    s4d::ui::BodyMeshLayer layer(v.vp->renderer(), "IMU", QColor(255, 0, 0));
+    layer.setTopology(model.faces(), model.vertexCount());
+    QVERIFY(!layer.drawn());  // no frame yet
+    layer.setVertices(frame.vertices, 12);
+    QCOMPARE(layer.frame(), 12);
+    QVERIFY(layer.drawn());
+    // Side view from -Y: the body stands at x = 1 (pelvis at joints[0]).
+    vtkCamera* cam = v.vp->renderer()->GetActiveCamera();
+    cam->SetFocalPoint(0, 0, 0);
+    cam->SetPosition(0, -6, 0);
+    cam->SetViewUp(0, 0, 1);
+    v.vp->renderer()->ResetCameraClippingRange();
+    QImage img = v.render();
+    const Eigen::Vector3d pelvis = frame.joints.row(0).transpose();
+    const QPoint atBody = imagePixel(v.vp, pelvis);
+    const QPoint mirrored = imagePixel(v.vp, Eigen::Vector3d(-pelvis.x(), pelvis.y(), pelvis.z()));
+    const QColor c = img.pixelColor(atBody);
+    QVERIFY2(c.red() > 60 && c.green() < 40 && c.blue() < 40, qPrintable(c.name()));  // shaded red
+    QVERIFY(isBackground(img.pixelColor(mirrored)));
+    const QPoint head = imagePixel(v.vp, frame.joints.row(15).transpose());
+    QVERIFY(head.y() < atBody.y() - 20);  // upright: the head is above the pelvis on screen
+    QVERIFY(!isBackground(img.pixelColor(head)));
+    layer.setVisible(false);
+    img = v.render();
+    QVERIFY(isBackground(img.pixelColor(atBody)));
+    layer.setVisible(true);
+    layer.clearFrame();
+    QVERIFY(!layer.drawn());
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  void humanPointsFrustumAndTrajectoryToggleVisibly() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    v.lookDown(5.0);
+    const QImage empty = v.render();
+    QCOMPARE(nonBackground(empty, empty.rect()), 0);
+
+    s4d::ui::HumanPointsLayer human(v.vp->renderer(), QColor(255, 0, 255));
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = 0; i < 50; ++i) pts.emplace_back(-1.0f + 0.01f * i, 0.5f, 0.0f);
+    human.setPoints(pts, 3);
+    QCOMPARE(human.frame(), 3);
+    QImage img = v.render();
+    const QPoint h = imagePixel(v.vp, {-0.75, 0.5, 0.0});
+    QVERIFY(nonBackground(img, QRect(h - QPoint(4, 4), QSize(9, 9))) > 10);
+    human.setVisible(false);
+    img = v.render();
+    QCOMPARE(nonBackground(img, QRect(h - QPoint(4, 4), QSize(9, 9))), 0);
+
+    // A camera at (1, -0.5, 0) looking down -Z (OpenCV z forward = world -Z).
+    s4d::CameraIntrinsics k;
+    k.width = 100;
+    k.height = 80;
+    k.fx = k.fy = 100;
+    k.cx = 50;
+    k.cy = 40;
+    Eigen::Matrix4d camToWorld = Eigen::Matrix4d::Identity();
+    camToWorld.block<3, 3>(0, 0) << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    camToWorld.block<3, 1>(0, 3) << 1.0, -0.5, 0.0;
+    const Eigen::Matrix4d worldToCam = camToWorld.inverse();
+    const auto fp = s4d::ui::frustumPoints(k, worldToCam, 1.0);
+    QVERIFY((fp[0] - Eigen::Vector3d(1.0, -0.5, 0.0)).norm() < 1e-12);
+    // Pixel (0, 0) at depth 1: camera (-0.5, -0.4, 1) -> world (0.5, -0.1, -1).
+    QVERIFY((fp[1] - Eigen::Vector3d(0.5, -0.1, -1.0)).norm() < 1e-12);
+    s4d::ui::CameraFrustumLayer frustum(v.vp->renderer(), QColor(0, 255, 0));
+    frustum.setCamera(k, worldToCam, 4);
+    img = v.render();
+    const QPoint apex = imagePixel(v.vp, fp[0]);
+    QVERIFY(nonBackground(img, QRect(apex - QPoint(3, 3), QSize(7, 7))) > 3);
+    frustum.setVisible(false);
+    img = v.render();
+    QCOMPARE(nonBackground(img, QRect(apex - QPoint(3, 3), QSize(7, 7))), 0);
+
+    s4d::Trajectory traj;
+    for (int i = 0; i < 20; ++i) {
+      s4d::TimedPose p;
+      p.time = 0.1 * i;
+      p.translation = Eigen::Vector3d(-1.0 + 0.1 * i, -1.0, 0.0);  // 1 m/s
+      traj.push_back(p);
+    }
+    const auto speeds = s4d::ui::trajectorySpeeds(traj);
+    QCOMPARE(speeds.size(), traj.size());
+    for (double s : speeds) QVERIFY(std::abs(s - 1.0) < 1e-9);
+    s4d::ui::TrajectoryLayer line(v.vp->renderer(), QColor(255, 255, 0));
+    line.setTrajectory(traj);
+    std::vector<double> ramp(traj.size());
+    for (std::size_t i = 0; i < ramp.size(); ++i) ramp[i] = static_cast<double>(i);
+    line.setScalars(ramp, "index");
+    QVERIFY(line.hasScalars());
+    img = v.render();
+    // Start blue, end red: coloured by the value, not the layer colour.
+    const QColor first = img.pixelColor(imagePixel(v.vp, {-0.95, -1.0, 0.0}));
+    const QColor last = img.pixelColor(imagePixel(v.vp, {0.85, -1.0, 0.0}));
+    QVERIFY2(last.red() > 150 && last.blue() < 80, qPrintable(last.name()));
+    QVERIFY2(first.blue() > 150 && first.red() < 80 && !isBackground(first),
+             qPrintable(first.name()));
+    line.setVisible(false);
+    img = v.render();
+    QVERIFY(isBackground(img.pixelColor(imagePixel(v.vp, {0.85, -1.0, 0.0}))));
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  void pickingReturnsThePointUnderTheCursorAndSnaps() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    auto lod = std::make_shared<s4d::SceneLod>();
+    s4d::SceneLodLevel level;
+    level.cloud = grid(0.1f);                    // front surface at z = 0 ...
+    for (const auto& p : grid(0.1f, -1.0f).xyz)  // ... and a hidden copy 1 m below, offset
+      level.cloud.xyz.emplace_back(p.x() + 0.03f, p.y() + 0.03f, p.z());
+    lod->levels.push_back(std::move(level));
+    s4d::ui::SceneMapLayer scene(v.vp->renderer());
+    scene.setLod(lod);
+    v.lookDown(4.0);
+    v.render();
+    const Eigen::Vector3d target(0.3, -0.2, 0.0);
+    const Eigen::Vector3d d = s4d::ui::worldToDisplay(v.vp->renderer(), target);
+    std::vector<vtkActor*> actors{scene.actor()};
+    s4d::ui::PointPick pick = s4d::ui::pickNearestPoint(v.vp->renderer(), actors, d.x(), d.y());
+    QVERIFY(pick.hit);
+    QVERIFY2((pick.point - target).norm() < 1e-6,
+             qPrintable(QString::number((pick.point - target).norm())));
+    QVERIFY(pick.pixelDistance < 0.5);
+    // Snapping: 4 px off still selects the same point; behind-surface points never win even
+    // where they project closer to the cursor.
+    pick = s4d::ui::pickNearestPoint(v.vp->renderer(), actors, d.x() + 3, d.y() + 2.5);
+    QVERIFY(pick.hit);
+    QVERIFY((pick.point - target).norm() < 1e-6);
+    QVERIFY(std::abs(pick.point.z()) < 1e-6);
+    // Far from every point (outside the grid) nothing is picked.
+    const Eigen::Vector3d outside = s4d::ui::worldToDisplay(v.vp->renderer(), {1.6, 0.0, 0.0});
+    QVERIFY(!s4d::ui::pickNearestPoint(v.vp->renderer(), actors, outside.x(), outside.y()).hit);
+
+    // A real click on the surface selects the point and emits it; a drag does not.
+    s4d::ui::ViewportPicker picker(v.vp);
+    picker.addTarget(scene.actor(), "scene map");
+    QSignalSpy picked(&picker, &s4d::ui::ViewportPicker::pointPicked);
+    const double dpr = v.vp->devicePixelRatioF();
+    const int h = v.vp->renderer()->GetSize()[1];
+    const QPointF logical(d.x() / dpr, (h - d.y()) / dpr);
+    QWidget* surface = v.vp->surfaceWidget();
+    auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
+      QMouseEvent e(type, pos, surface->mapToGlobal(pos), b, bs, Qt::NoModifier);
+      QApplication::sendEvent(surface, &e);
+    };
+    send(QEvent::MouseButtonPress, logical, Qt::LeftButton, Qt::LeftButton);
+    send(QEvent::MouseButtonRelease, logical, Qt::LeftButton, Qt::NoButton);
+    QCOMPARE(picked.count(), 1);
+    const QVector3D got = picked.at(0).at(0).value<QVector3D>();
+    QVERIFY((Eigen::Vector3d(got.x(), got.y(), got.z()) - target).norm() < 1e-5);
+    QCOMPARE(picked.at(0).at(1).toString(), QString("scene map"));
+    QVERIFY(picker.selection().hit);
+    send(QEvent::MouseButtonPress, logical, Qt::LeftButton, Qt::LeftButton);
+    for (int i = 1; i <= 5; ++i)
+      send(QEvent::MouseMove, logical + QPointF(6.0 * i, 0), Qt::NoButton, Qt::LeftButton);
+    send(QEvent::MouseButtonRelease, logical + QPointF(30, 0), Qt::LeftButton, Qt::NoButton);
+    QCOMPARE(picked.count(), 1);
+    // Hover: moving with no button reports the point under the cursor.
+    QSignalSpy hovered(&picker, &s4d::ui::ViewportPicker::pointHovered);
+    send(QEvent::MouseMove, logical, Qt::NoButton, Qt::NoButton);
+    QVERIFY(hovered.wait(1000));
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  // Measurements, not requirements: run with S4D_MEASURE=1 (a 20M-point map takes minutes to
+  // generate and to build its LOD cache the first time; S4D_MEASURE_POINTS overrides).
+  void measureFrameStepAndSceneOpen() {
+    if (qEnvironmentVariable("S4D_MEASURE") != "1") QSKIP("set S4D_MEASURE=1 to measure");
+    View v;
+    v.window.resize(1280, 800);
+    v.vp->setGeometry(0, 0, 1280, 800);
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    // A 130k-point frame (128 rings x 1024 columns) with intensity and ring, re-set per step.
+    std::vector<s4d::PointCloud> frames(4);
+    for (int f = 0; f < 4; ++f)
+      for (int ring = 0; ring < 128; ++ring)
+        for (int col = 0; col < 1024; ++col) {
+          const double a = 2 * M_PI * col / 1024, r = 5.0 + 3.0 * std::sin(a * 3 + f * 0.1);
+          frames[f].xyz.emplace_back(r * std::cos(a), r * std::sin(a), -1.5 + ring * 0.03);
+          frames[f].intensity.push_back(static_cast<float>((col * 7 + ring) % 255));
+          frames[f].ring.push_back(static_cast<std::uint16_t>(ring));
+        }
+    s4d::ui::PointCloudLayer lidar(v.vp->renderer(), "LiDAR");
+    lidar.setColourBy(s4d::ui::PointCloudLayer::ColourBy::Intensity);
+    s4d::ProceduralBodyOptions bodyOptions;
+    const s4d::BodyModel model = s4d::makeProceduralBodyModel(bodyOptions);
+    const s4d::ShapedBody shaped = s4d::shapeBody(model, {});
+    s4d::ui::BodyMeshLayer body(v.vp->renderer(), "IMU", QColor(90, 160, 255));
+    body.setTopology(model.faces(), model.vertexCount());
+    v.lookDown(20);
+    v.render();
+    QElapsedTimer t;
+    double update = 0, draw = 0, lbs = 0;
+    const int steps = 20;
+    for (int i = 0; i < steps; ++i) {
+      s4d::SmplPose pose{};
+      pose[0] = M_PI / 2;
+      pose[3 * 16 + 2] = 0.05 * i;
+      t.start();
+      const auto frame = s4d::evaluateFrame(model, shaped, pose, Eigen::Vector3d(0.1 * i, 0, 0));
+      lbs += t.nsecsElapsed() * 1e-6;
+      t.start();
+      lidar.setCloud(frames[i % 4], i);
+      body.setVertices(frame.vertices, i);
+      update += t.nsecsElapsed() * 1e-6;
+      t.start();
+      v.vp->requestRender();
+      v.vp->grabImage();
+      draw += t.nsecsElapsed() * 1e-6;
+    }
+    qInfo(
+        "frame step (130k points + %d-vertex body): layer update %.1f ms, LBS (worker) %.1f ms, "
+        "GL draw + read-back %.1f ms",
+        model.vertexCount(), update / steps, lbs / steps, draw / steps);
+
+    const std::size_t n = qEnvironmentVariableIsSet("S4D_MEASURE_POINTS")
+                              ? qEnvironmentVariable("S4D_MEASURE_POINTS").toULongLong()
+                              : 20'000'000;
+    const std::filesystem::path dir = "/tmp/s4d_measure_scene";
+    std::filesystem::create_directories(dir);
+    const auto ply = dir / ("map_" + std::to_string(n) + ".ply");
+    if (!std::filesystem::exists(ply)) {
+      s4d::PointCloud map;
+      map.xyz.reserve(n);
+      std::uint64_t seed = 12345;
+      auto rnd = [&seed] {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>((seed >> 40) * (1.0 / (1ull << 24)));
+      };
+      for (std::size_t i = 0; i < n; ++i) {  // a 200 m x 200 m terrain with walls
+        const float x = rnd() * 200 - 100, y = rnd() * 200 - 100;
+        const bool wall = i % 4 == 0;
+        map.xyz.emplace_back(wall ? std::round(x / 20) * 20 : x, y,
+                             wall ? rnd() * 4 : 0.3f * std::sin(x * 0.1f) * std::cos(y * 0.1f));
+      }
+      s4d::writePly(ply, map);
+    }
+    s4d::SceneLodOptions lodOptions;
+    lodOptions.cacheDir = dir / "lod";
+    s4d::NullJobContext job;
+    t.start();
+    s4d::openSceneLod(ply, lodOptions, job);  // builds the cache the first time
+    const double build = t.nsecsElapsed() * 1e-9;
+    t.start();
+    auto lod = std::make_shared<s4d::SceneLod>(s4d::openSceneLod(ply, lodOptions, job));
+    const double read = t.nsecsElapsed() * 1e-9;
+    QVERIFY(lod->fromCache);
+    t.start();
+    s4d::ui::SceneMapLayer scene(v.vp->renderer());
+    scene.setLod(lod);
+    const double upload = t.nsecsElapsed() * 1e-9;
+    t.start();
+    v.vp->resetCamera();
+    v.vp->grabImage();
+    const double first = t.nsecsElapsed() * 1e-9;
+    t.start();
+    for (int i = 0; i < 5; ++i) {
+      v.vp->renderer()->GetActiveCamera()->Azimuth(10);
+      v.vp->requestRender();
+      v.vp->grabImage();
+    }
+    const double orbit = t.nsecsElapsed() * 1e-6 / 5;
+    qInfo(
+        "scene map %zu points: LOD build/first open %.1f s; with cache: read %.2f s, level %d "
+        "(%zu points) set %.2f s, first draw %.2f s -> interactive after %.2f s; orbit step %.0f "
+        "ms",
+        n, build, read, scene.level(), scene.pointCount(), upload, first, read + upload + first,
+        orbit);
+  }
+};
+
+int main(int argc, char** argv) {
+  s4d::ui::VtkGlWidget::prepareApplication();
+  QApplication app(argc, argv);
+  SceneLayersGlTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_scene_layers_gl.moc"
