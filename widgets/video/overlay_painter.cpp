@@ -2,6 +2,7 @@
 
 #include <QPainterPath>
 #include <QPolygonF>
+#include <QVector>
 #include <algorithm>
 
 namespace s4d::ui {
@@ -22,13 +23,19 @@ void paintPoints(QPainter& p, const std::vector<overlay::ColouredPoint>& points,
 }
 
 void paintSegments(QPainter& p, const std::vector<overlay::Segment2d>& segments, double width) {
+  // One drawLines call per run of equal colours (a wireframe is 20k edges of one colour).
   QPen pen;
   pen.setWidthF(width);
   pen.setCapStyle(Qt::RoundCap);
-  for (const auto& s : segments) {
-    pen.setColor(toQColor(s.colour));
+  QVector<QLineF> batch;
+  for (std::size_t i = 0; i < segments.size();) {
+    const overlay::Rgb colour = segments[i].colour;
+    batch.clear();
+    for (; i < segments.size() && segments[i].colour == colour; ++i)
+      batch.push_back(QLineF(toPoint(segments[i].a), toPoint(segments[i].b)));
+    pen.setColor(toQColor(colour));
     p.setPen(pen);
-    p.drawLine(toPoint(s.a), toPoint(s.b));
+    p.drawLines(batch);
   }
 }
 
