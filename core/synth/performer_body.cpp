@@ -52,7 +52,7 @@ PerformerBody::PerformerBody(const BodyModel& model, const std::array<double, 10
         gap = std::min(gap, p.z() - support);
       }
       if (!std::isfinite(gap)) gap = 0;
-      zGrid_[k] = f.trans.z() - gap + script_.at(t).lift;
+      zGrid_[k] = f.trans.z() - gap;  // on the support; a jump's lift is added in at()
     }
   };
   std::vector<std::thread> pool;
@@ -77,7 +77,11 @@ TrueBodyFrame PerformerBody::at(double t) const {
   const double x = std::clamp(t * kGridRate, 0.0, static_cast<double>(zGrid_.size() - 1));
   const auto i = std::min(static_cast<std::size_t>(x), zGrid_.size() - 2);
   const double w = x - i;
-  f.trans.z() = zGrid_[i] * (1 - w) + zGrid_[i + 1] * w;
+  // Where the support steps (a foot crossing a stair edge between grid points) the higher
+  // neighbour holds: a linear blend would sink the foot into the step for an instant.
+  const double z0 = zGrid_[i], z1 = zGrid_[i + 1];
+  const double support = std::abs(z1 - z0) > kStepJump ? std::max(z0, z1) : z0 * (1 - w) + z1 * w;
+  f.trans.z() = support + script_.at(t).lift;
   return f;
 }
 

@@ -43,8 +43,9 @@ class PerformerBody {
   ShapedBody shaped_;
   Eigen::Vector3d restPelvis_;
   std::vector<int> footVertices_;
-  std::vector<double> zGrid_;  // solved trans z at k / kGridRate
+  std::vector<double> zGrid_;  // solved trans z on the support (no jump lift) at k / kGridRate
   static constexpr double kGridRate = 100.0;
+  static constexpr double kStepJump = 0.01;  // metres between grid points: a step, not motion
 };
 
 }  // namespace s4d::synth

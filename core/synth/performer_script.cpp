@@ -241,10 +241,10 @@ PerformerScript PerformerScript::build(double seconds) {
   const double pad = std::clamp((seconds - 4 * kJumpDuration) / 4, 0.0, 0.3);
   const double firstPad = 2 * pad;
   const double middleEnd = seconds - 2 * kJumpDuration - 2 * pad;
-  // The stairs come early and the ramp is run down, so that a default 20 s capture (and
-  // the 16 s demo) has every activity and still ends on open ground or the ramp, where the
-  // scanner, following on the same level, sees the closing jumps.
-  Builder b(Eigen::Vector2d(4.5, 5.0), 0.0);
+  // A short run, then the stairs early, so that a default 20 s capture (and the 16 s demo)
+  // has every activity and ends near the level the scanner follows on, which then sees the
+  // closing jumps (longer captures run down the ramp and around the scene).
+  Builder b(Eigen::Vector2d(2.5, 5.0), 0.0);
   b.stand(firstPad);
   b.jump();
   b.jump();
@@ -254,13 +254,13 @@ PerformerScript PerformerScript::build(double seconds) {
     Activity a;
     V to;
   } path[] = {
-      {Activity::Walk, V(6.5, 5)},   {Activity::Walk, V(6.5, 7)},
+      {Activity::Run, V(6.5, 5)},    {Activity::Walk, V(6.5, 7)},
       {Activity::Walk, V(7.35, 7)},  {Activity::Stairs, V(10.25, 7)},
       {Activity::Walk, V(12.8, 7)},  {Activity::Run, V(19.5, 7)},
       {Activity::Walk, V(20.5, 7)},  {Activity::Walk, V(20.5, 3)},
       {Activity::Run, V(9.0, 3)},    {Activity::Walk, V(3.0, 3)},
       {Activity::Walk, V(3.0, 1.5)}, {Activity::Walk, V(-2.0, 1.5)},
-      {Activity::Walk, V(-2.0, 5)},  {Activity::Walk, V(4.5, 5)},
+      {Activity::Walk, V(-2.0, 5)},  {Activity::Walk, V(2.5, 5)},
   };
   for (const auto& p : path) b.leg(p.a, p.to, middleEnd);
   b.stand(middleEnd - b.time());

@@ -36,10 +36,11 @@ TEST(SynthContact, FeetRestOnTheStairsAndThePlatform) {
           support = h;
         }
       }
-      // The height is solved on a 100 Hz grid and interpolated: where a foot crosses a
-      // stair edge between grid points it may dip a few centimetres for one instant.
-      EXPECT_GT(gap, -0.06) << "t = " << t;
-      EXPECT_LT(gap, 0.03) << "t = " << t;
+      // The height is solved on a 100 Hz grid: where a foot crosses a stair edge between
+      // grid points the higher support holds, so the body may float by up to one riser for
+      // an instant, but never sinks into a step.
+      EXPECT_GT(gap, -0.02) << "t = " << t;
+      EXPECT_LT(gap, 0.25) << "t = " << t;
       ++samples;
       if (std::abs(gap) < 0.02) ++touching;
       highestSupport = std::max(highestSupport, support);
