@@ -16,9 +16,9 @@ struct FitOptions {
 
   // --- Loss weights: L = L_smt + sc L_sc + pri L_pri + m2p L_m2p,
   //     L_smt = trans L_trans + orient L_orit + joints L_jts.
-  double wTrans = 100.0;         // squared second differences of the pelvis translation
-  double wOrient = 1.0;          // squared orientation change between frames
-  double wJoints = 10.0;         // squared second differences of the pelvis-relative joints
+  double wTrans = 0.1;           // squared second differences of the pelvis translation
+  double wOrient = 0.1;          // squared orientation change between frames
+  double wJoints = 0.1;          // squared second differences of the pelvis-relative joints
   double wContact = 10.0;        // stable feet to the nearest scene surface (point to plane)
   double wFootSlide = 10.0;      // stable feet keep their world position between frames
   double wPrior = 1.0;           // orientation close to the IMU's
@@ -27,7 +27,7 @@ struct FitOptions {
   // Share of wMeshToPoints given to the samples-to-points direction: samples with no
   // LiDAR return nearby (dropouts, occluders) bias it, so it is off by default (measured).
   double samplesToPointsShare = 0.0;
-  double wBoundary = 100.0;      // overlap frames close to the previous segment's result
+  double wBoundary = 100.0;  // overlap frames close to the previous segment's result
 
   // --- Data term.
   double robustScale = 0.05;        // metres: Cauchy loss scale of the Chamfer residuals

@@ -6,8 +6,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "core/body/lbs.h"
@@ -19,7 +17,6 @@ namespace {
 
 using Params = std::array<double, 6>;
 namespace rs = residuals;
-
 
 enum Term { kData, kContact, kSlide, kPrior, kPriorVel, kTrans, kOrient, kJoints, kBound, kTerms };
 
@@ -150,7 +147,8 @@ class RoundProblem {
     const std::size_t want = 2 * f.humanPoints.size();
     const std::size_t stride = std::max<std::size_t>(1, samples.size() / want);
     const std::size_t used = (samples.size() + stride - 1) / stride;
-    const double w = o_.wMeshToPoints * o_.samplesToPointsShare * double(f.humanPoints.size()) / double(used);
+    const double w =
+        o_.wMeshToPoints * o_.samplesToPointsShare * double(f.humanPoints.size()) / double(used);
     for (std::size_t k = 0; k < samples.size(); k += stride) {
       const auto [m, d2] = nearest(samples[k], f.humanPoints);
       if (d2 > maxD2) continue;
@@ -161,6 +159,8 @@ class RoundProblem {
     }
   }
 
+  // Per stable sole set, its lowest vertex onto the local scene plane: the set's vertices
+  // span a few centimetres of height, so pulling all of them would sink the foot.
   void addContact(int i) {
     if (!in_.scene || in_.scene->size() == 0) return;
     const FrameGeometry& fg = g_.frames[i];
@@ -168,15 +168,21 @@ class RoundProblem {
     const Eigen::Vector3d t(x_[i][3], x_[i][4], x_[i][5]);
     for (int s = 0; s < 4; ++s) {
       if (!fg.footStable[s]) continue;
+      double lowest = std::numeric_limits<double>::infinity();
+      const Eigen::Vector3d* best = nullptr;
+      std::optional<ScenePlane> bestPlane;
       for (const auto& a : fg.footOffsets[s]) {
-        const auto plane =
-            in_.scene->localPlane(placeOffset(r, a, g_.restPelvis, t), o_.contactRadius);
+        const Eigen::Vector3d p = placeOffset(r, a, g_.restPelvis, t);
+        const auto plane = in_.scene->localPlane(p, o_.contactRadius);
         if (!plane) continue;
-        add(kContact, o_.wContact, nullptr,
-            new ceres::AutoDiffCostFunction<rs::OnPlane, 1, 6>(
-                new rs::OnPlane{a, plane->point, plane->normal, g_.restPelvis}),
-            {i});
+        const double h = plane->signedDistance(p);
+        if (h < lowest) lowest = h, best = &a, bestPlane = plane;
       }
+      if (!best) continue;
+      add(kContact, o_.wContact, nullptr,
+          new ceres::AutoDiffCostFunction<rs::OnPlane, 1, 6>(
+              new rs::OnPlane{*best, bestPlane->point, bestPlane->normal, g_.restPelvis}),
+          {i});
     }
   }
 
@@ -278,7 +284,6 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
     so.callbacks.push_back(&cb);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &rp.problem(), &summary);
-    if (std::getenv("S4D_FIT_DEBUG")) std::fprintf(stderr, "%s\n", summary.BriefReport().c_str());
     job.throwIfCancelled();
     result.iterations += static_cast<int>(summary.iterations.size());
     if (round + 1 == options.outerRounds) result.final = rp.evaluate();
