@@ -23,6 +23,7 @@ void registerBuiltinCommands() {
   registerEvalCommand();
   registerExportCommand();
   registerSegmentCommand();
+  registerFitCommand();
 }
 
 }  // namespace s4d::cli

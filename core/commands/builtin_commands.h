@@ -17,5 +17,6 @@ void registerBvh2SmplCommand();
 void registerEvalCommand();
 void registerExportCommand();
 void registerSegmentCommand();
+void registerFitCommand();
 
 }  // namespace s4d::cli

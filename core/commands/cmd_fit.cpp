@@ -1,0 +1,247 @@
+// `--headless fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ]
+// [--method joint|icp] [--out FILE.npz] [--project FILE] [--json]`: fits the performer's
+// global translation and orientation to the LiDAR human points, segment by segment, and
+// reports losses, times and, when SEQ/ground_truth exists, the errors before and after.
+#include <filesystem>
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/commands/args.h"
+#include "core/commands/builtin_commands.h"
+#include "core/commands/command.h"
+#include "core/eval/joint_metrics.h"
+#include "core/fit/fit_input.h"
+#include "core/fit/fit_options.h"
+#include "core/fit/icp_baseline.h"
+#include "core/fit/sequence_fitter.h"
+#include "core/npz/npz.h"
+#include "core/project/annotation_kinds.h"
+#include "core/project/project_store.h"
+
+namespace s4d::cli {
+namespace {
+namespace fs = std::filesystem;
+
+const char* kUsage =
+    "fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ] [--method joint|icp]\n"
+    "        [--out FILE.npz] [--project FILE] [--threads N] [--json]\n"
+    "  Fits the performer's global translation and orientation (body pose from the IMU) to\n"
+    "  the human points of <seq>_labels.pkl with the scene map for foot contact, k LiDAR\n"
+    "  frames per segment (default 100). START:END are frame indices (inclusive, default all).\n"
+    "  --method icp runs the per-frame rigid ICP baseline instead. --preset reads FitOptions\n"
+    "  as JSON. --out writes poses (n,72), trans (n,3), frames (n,) as npz. --project stores\n"
+    "  fit.segment, fit.result (state pending) and fit.motion per segment. With\n"
+    "  SEQ/ground_truth/smpl_gt.npz, prints G-MPJPE and MPJPE (mm) of the IMU and the fit.";
+
+struct Range {
+  int first = 0, last = -1;
+};
+
+Range parseSegment(const std::string& text, int frames) {
+  Range r{0, frames - 1};
+  if (text.empty()) return r;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw UsageError("--segment must be START:END");
+  try {
+    r.first = std::stoi(text.substr(0, colon));
+    r.last = std::stoi(text.substr(colon + 1));
+  } catch (const std::exception&) {
+    throw UsageError("--segment must be START:END with integers");
+  }
+  if (r.first < 0 || r.last >= frames || r.first > r.last)
+    throw UsageError("--segment " + text + " outside the " + std::to_string(frames) + " frames");
+  return r;
+}
+
+SmplMotion readTruth(const fs::path& file) {
+  const NpzReader npz(file);
+  const NpyArray poses = npz.read("poses"), trans = npz.read("trans");
+  poses.expectShape({-1, 72});
+  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
+  poses.expectFinite();
+  trans.expectFinite();
+  const auto p = poses.toDoubles(), t = trans.toDoubles();
+  SmplMotion m;
+  m.poses.resize(poses.dim(0));
+  m.trans.resize(poses.dim(0));
+  for (std::size_t i = 0; i < m.poses.size(); ++i) {
+    for (int k = 0; k < 72; ++k) m.poses[i][k] = p[72 * i + k];
+    m.trans[i] = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+  }
+  return m;
+}
+
+SmplMotion slice(const SmplMotion& m, int first, int last) {
+  SmplMotion s;
+  s.betas = m.betas;
+  s.poses.assign(m.poses.begin() + first, m.poses.begin() + last + 1);
+  s.trans.assign(m.trans.begin() + first, m.trans.begin() + last + 1);
+  return s;
+}
+
+nlohmann::json lossJson(const fit::LossTerms& l) {
+  return {{"mesh_to_points", l.meshToPoints},
+          {"contact", l.contact},
+          {"foot_slide", l.footSlide},
+          {"prior", l.prior},
+          {"prior_velocity", l.priorVelocity},
+          {"smooth_trans", l.smoothTrans},
+          {"smooth_orient", l.smoothOrient},
+          {"smooth_joints", l.smoothJoints},
+          {"boundary", l.boundary},
+          {"total", l.total()}};
+}
+
+void writeMotionNpz(const fs::path& file, const std::vector<SmplPose>& poses,
+                    const std::vector<Eigen::Vector3d>& trans, const std::vector<std::int64_t>& ids,
+                    int first) {
+  std::vector<double> p, t;
+  std::vector<std::int64_t> frames;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    p.insert(p.end(), poses[i].begin(), poses[i].end());
+    t.insert(t.end(), {trans[i].x(), trans[i].y(), trans[i].z()});
+    frames.push_back(ids.empty() ? first + static_cast<std::int64_t>(i) : ids[first + i]);
+  }
+  const std::uint64_t n = poses.size();
+  NpzWriter npz(file);
+  npz.add("poses", NpyArray::fromValues<double>({n, 72}, p));
+  npz.add("trans", NpyArray::fromValues<double>({n, 3}, t));
+  npz.add("frames", NpyArray::fromValues<std::int64_t>({n}, frames));
+  npz.close();
+}
+
+int run(CommandContext& ctx) {
+  ArgParser args;
+  args.option("segment").option("k").option("preset").option("model").option("method");
+  args.option("out").option("project").option("threads").flag("json");
+  args.parse(ctx.args, 1, 1);
+  const fs::path seq = args.positional()[0];
+  fit::FitOptions options;
+  if (args.has("preset")) options = fit::readFitPreset(args.get("preset"));
+  options.segmentFrames = static_cast<int>(args.getInt("k", options.segmentFrames));
+  options.threads = static_cast<int>(args.getInt("threads", options.threads));
+  if (options.overlapFrames >= options.segmentFrames)
+    options.overlapFrames = options.segmentFrames / 5;
+  try {
+    options.check();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
+  const std::string method = args.get("method", "joint");
+  if (method != "joint" && method != "icp") throw UsageError("--method must be joint or icp");
+
+  fit::FitInputLoadOptions load;
+  load.modelNpz = args.get("model");
+  SubJobContext loadJob(ctx.job, 0.0, 0.1);
+  const fit::FitInput input = fit::loadFitInput(seq, load, loadJob);
+  const Range range = parseSegment(args.get("segment"), static_cast<int>(input.frames.size()));
+  SubJobContext fitJob(ctx.job, 0.1, 1.0);
+
+  std::vector<fit::FitResult> segments;
+  std::vector<SmplPose> poses;
+  std::vector<Eigen::Vector3d> trans;
+  double seconds = 0;
+  if (method == "joint") {
+    fit::SequenceFitResult r = fit::fitSequence(input, range.first, range.last, options, fitJob);
+    segments = std::move(r.segments);
+    poses = std::move(r.poses);
+    trans = std::move(r.trans);
+    seconds = r.seconds;
+  } else {
+    fit::FitResult r = fit::icpBaseline(input, range.first, range.last, options, fitJob);
+    poses = r.poses;
+    trans = r.trans;
+    seconds = r.seconds;
+    segments.push_back(std::move(r));
+  }
+
+  nlohmann::json report = {{"sequence", seq.string()}, {"method", method},
+                           {"first", range.first},     {"last", range.last},
+                           {"seconds", seconds},       {"segments", nlohmann::json::array()}};
+  for (const auto& s : segments)
+    report["segments"].push_back({{"first", s.first},
+                                  {"last", s.last},
+                                  {"seconds", s.seconds},
+                                  {"iterations", s.iterations},
+                                  {"initial", lossJson(s.initial)},
+                                  {"final", lossJson(s.final)}});
+  const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
+  if (fs::exists(truthFile)) {
+    SmplMotion truth = readTruth(truthFile);
+    if (truth.size() != input.frames.size())
+      throw FormatError(truthFile.string(), "frame count differs from the labels");
+    truth = slice(truth, range.first, range.last);
+    truth.betas = input.betas;
+    SmplMotion imu, fitted;
+    imu.betas = fitted.betas = input.betas;
+    for (int i = range.first; i <= range.last; ++i) {
+      imu.poses.push_back(input.frames[i].imuPose);
+      imu.trans.push_back(input.frames[i].imuTrans);
+    }
+    fitted.poses = poses;
+    fitted.trans = trans;
+    const auto before = eval::compareMotions(*input.model, imu, truth, false);
+    const auto after = eval::compareMotions(*input.model, fitted, truth, false);
+    report["ground_truth"] = {
+        {"imu", {{"g_mpjpe_mm", before.meanGlobalMpjpe}, {"mpjpe_mm", before.meanMpjpe}}},
+        {"fit", {{"g_mpjpe_mm", after.meanGlobalMpjpe}, {"mpjpe_mm", after.meanMpjpe}}}};
+  }
+  if (args.has("out")) {
+    writeMotionNpz(args.get("out"), poses, trans, input.frameIds, range.first);
+    report["out"] = args.get("out");
+  }
+  if (args.has("project")) {
+    ProjectStore store(args.get("project"));
+    ProjectStore::Transaction tx(store);
+    for (const auto& s : segments) {
+      const std::string key = method + "_" + std::to_string(s.first) + "_" + std::to_string(s.last);
+      store.put(
+          annotation_kinds::kSegment, key,
+          nlohmann::json{{"first", s.first}, {"last", s.last}, {"label", method + " fit"}}.dump());
+      nlohmann::json metrics = {{"seconds", s.seconds}, {"final", lossJson(s.final)}};
+      store.put(annotation_kinds::kFitResult, key,
+                nlohmann::json{{"state", "pending"}, {"metrics", metrics}}.dump());
+      nlohmann::json motion = {{"first", s.first}, {"last", s.last}, {"method", method}};
+      motion["betas"] = input.betas;
+      motion["poses"] = nlohmann::json::array();
+      motion["trans"] = nlohmann::json::array();
+      for (int f = s.first; f <= s.last; ++f) {
+        motion["poses"].push_back(poses[f - range.first]);
+        const auto& t = trans[f - range.first];
+        motion["trans"].push_back({t.x(), t.y(), t.z()});
+      }
+      store.put(annotation_kinds::kFitMotion, key, motion.dump());
+    }
+    tx.commit();
+    report["project"] = args.get("project");
+  }
+
+  if (args.has("json")) {
+    ctx.out << report.dump(2) << "\n";
+    return kExitOk;
+  }
+  ctx.out << seq.string() << ": " << method << " fit of frames " << range.first << ".."
+          << range.last << " in " << seconds << " s\n";
+  for (const auto& s : report["segments"])
+    ctx.out << "  segment " << s["first"] << ".." << s["last"] << ": " << s["seconds"] << " s, "
+            << s["iterations"] << " iterations, loss " << s["initial"]["total"] << " -> "
+            << s["final"]["total"] << "\n";
+  if (report.contains("ground_truth")) {
+    const auto& g = report["ground_truth"];
+    ctx.out << "vs ground truth: G-MPJPE " << g["imu"]["g_mpjpe_mm"] << " mm (IMU) -> "
+            << g["fit"]["g_mpjpe_mm"] << " mm (fit); MPJPE " << g["imu"]["mpjpe_mm"] << " -> "
+            << g["fit"]["mpjpe_mm"] << " mm\n";
+  }
+  if (args.has("out")) ctx.out << "wrote " << args.get("out") << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void registerFitCommand() {
+  registerCommand(
+      {"fit", "fit the performer's motion to the LiDAR human points (joint fit)", kUsage, &run});
+}
+
+}  // namespace s4d::cli
