@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/plugins/plugin_commands.h"
 #include "core/base/log.h"
 #include "core/base/version.h"
 #include "core/commands/command.h"
@@ -51,6 +52,7 @@ int runHeadless(int argc, char** argv) {
   QCoreApplication::setApplicationName("sloper4d-studio");
   QCoreApplication::setApplicationVersion(S4D_VERSION_STRING);
   cli::registerBuiltinCommands();
+  registerPluginCommands();  // plugin importers and exporters work headless too
   log::setLevel(log::Level::Warning);
   std::vector<std::string> args(argv + 2, argv + argc);
   // Options before the command that apply to every command.
