@@ -1,6 +1,7 @@
 // sloper4d-studio: the desktop studio, or `--headless COMMAND` for batch work.
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFileInfo>
 #include <QStandardPaths>
 #include <QTimer>
 #include <cstring>
@@ -37,7 +38,8 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("SLOPER4D Studio: annotate and review scene-aware 4D human capture.\n"
                                    "Batch mode: sloper4d-studio --headless help");
   parser.addHelpOption();
-  parser.addPositionalArgument("sequence", "A SLOPER4D sequence folder to open.", "[SEQUENCE]");
+  parser.addPositionalArgument("sequence", "A SLOPER4D sequence folder, or a project file (.s4dproj) in one.",
+                               "[SEQUENCE|PROJECT]");
   QCommandLineOption demo("demo", "Open the built-in demo sequence (generated on first use).");
   QCommandLineOption logLevel("log-level", "debug, info, warning or error (default info).", "level", "info");
   QCommandLineOption logFile("log-file", "Also write the log to this file.", "file");
@@ -70,7 +72,17 @@ int main(int argc, char** argv) {
   }
   QTimer::singleShot(0, &window, [&] {
     if (parser.isSet(demo)) window.openDemo();
-    else if (!positional.isEmpty()) window.openSequence(positional.front());
+    else if (!positional.isEmpty()) {
+      // A project file (double-clicked: the desktop entry passes it) opens its sequence,
+      // the folder it lives in, with that project.
+      const QFileInfo arg(positional.front());
+      if (arg.isFile() && arg.suffix() == "s4dproj") {
+        window.setProjectFileOverride(arg.absoluteFilePath());
+        window.openSequence(arg.absolutePath());
+      } else {
+        window.openSequence(positional.front());
+      }
+    }
   });
   return app.exec();
 }
