@@ -19,6 +19,7 @@
 #include "app/window/action_registry.h"
 #include "app/window/review_panes_controller.h"
 #include "app/window/scene_layers_controller.h"
+#include "app/window/plugin_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
 #include "core/base/version.h"
@@ -182,6 +183,9 @@ void MainWindow::createMenus() {
   rebuildRecentMenu();
   file->addAction(a->action("file.demo"));
   file->addSeparator();
+  QMenu* importMenu = file->addMenu(tr("&Import"));  // filled by plugins
+  QMenu* exportMenu = file->addMenu(tr("&Export"));
+  file->addSeparator();
   file->addAction(a->action("file.quit"));
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   edit->addAction(a->action("edit.undo"));
@@ -198,6 +202,8 @@ void MainWindow::createMenus() {
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   QMenu* jobs = menuBar()->addMenu(tr("&Jobs"));
   jobs->addAction(a->action("jobs.cancel"));
+  auto* plugins = new PluginController(this, {menuBar()->addMenu(tr("P&lugins")), importMenu, exportMenu});
+  connect(plugins, &PluginController::sequenceFilesChanged, this, &MainWindow::openSequence);
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(a->action("help.shortcuts"));
   help->addAction(a->action("help.about"));
