@@ -56,6 +56,11 @@ std::string formatBvh(const BvhMotion& motion, const BvhWriteOptions& options) {
   for (std::size_t i = n; i-- > 0;)
     if (motion.joints[i].parent < 0) stack.push_back({static_cast<int>(i), false});
   int depth = 0;
+  // The frame values follow the hierarchy as written (a reader assigns columns in that
+  // order), which differs from the joints' order when a joint was added before the
+  // subtree of an earlier sibling.
+  std::vector<int> writtenOrder;
+  writtenOrder.reserve(n);
   auto indent = [&](int d) { out.append(std::size_t(d), '\t'); };
   while (!stack.empty()) {
     const Item item = stack.back();
@@ -67,6 +72,7 @@ std::string formatBvh(const BvhMotion& motion, const BvhWriteOptions& options) {
       continue;
     }
     const BvhJoint& j = motion.joints[std::size_t(item.joint)];
+    writtenOrder.push_back(item.joint);
     indent(depth);
     out += j.endSite ? "End Site" : (j.parent < 0 ? "ROOT " : "JOINT ") + j.name;
     out += eol;
@@ -105,9 +111,14 @@ std::string formatBvh(const BvhMotion& motion, const BvhWriteOptions& options) {
   out += eol;
   for (int f = 0; f < motion.frameCount; ++f) {
     const double* values = motion.frame(f);
-    for (int c = 0; c < motion.channelCount; ++c) {
-      if (c > 0) out += ' ';
-      appendNumber(out, values[c], options.decimals);
+    bool first = true;
+    for (const int index : writtenOrder) {
+      const BvhJoint& j = motion.joints[std::size_t(index)];
+      for (std::size_t c = 0; c < j.channels.size(); ++c) {
+        if (!first) out += ' ';
+        first = false;
+        appendNumber(out, values[std::size_t(j.firstChannel) + c], options.decimals);
+      }
     }
     out += eol;
   }

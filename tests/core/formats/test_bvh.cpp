@@ -370,3 +370,38 @@ TEST(BvhWriter, WrittenFileGivesTheSameKinematicsInNumpy) {
   writeBvh(file, m, exact);
   expectMatchesPythonFk(file, m, 2);
 }
+
+namespace s4d {
+namespace {
+// Joints added breadth-first (as the generator adds SMPL's 24): the file is written
+// depth-first, and each joint's values must follow it to its column in the file.
+TEST(BvhWriter, JointsAddedOutOfHierarchyOrderKeepTheirValues) {
+  BvhMotion m;
+  const BvhChannel X = BvhChannel::Xrotation, Y = BvhChannel::Yrotation, Z = BvhChannel::Zrotation;
+  const int root =
+      m.addJoint("Root", -1, Eigen::Vector3d::Zero(),
+                 {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition, Z, Y, X});
+  const int left = m.addJoint("Left", root, Eigen::Vector3d(1, 0, 0), {Z, Y, X});
+  const int right = m.addJoint("Right", root, Eigen::Vector3d(-1, 0, 0), {Z, Y, X});
+  const int leftKnee = m.addJoint("LeftKnee", left, Eigen::Vector3d(0, -1, 0), {Z, Y, X});
+  m.addEndSite(leftKnee, Eigen::Vector3d(0, -1, 0));
+  m.addEndSite(right, Eigen::Vector3d(0, -1, 0));
+  m.frameTime = 0.01;
+  m.resizeFrames(2);
+  for (std::size_t i = 0; i < m.values.size(); ++i) m.values[i] = static_cast<double>(i);
+  BvhWriteOptions exact;
+  exact.decimals = -1;
+  const BvhMotion back = parseBvh(formatBvh(m, exact), "memory.bvh");
+  for (const char* name : {"Root", "Left", "Right", "LeftKnee"}) {
+    const BvhJoint& a = m.joints[std::size_t(m.findJoint(name))];
+    const BvhJoint& b = back.joints[std::size_t(back.findJoint(name))];
+    ASSERT_EQ(a.channels.size(), b.channels.size()) << name;
+    for (int f = 0; f < 2; ++f)
+      for (std::size_t c = 0; c < a.channels.size(); ++c)
+        EXPECT_EQ(back.frame(f)[b.firstChannel + c], m.frame(f)[a.firstChannel + c])
+            << name << " frame " << f << " channel " << c;
+  }
+  EXPECT_EQ(back.joints[std::size_t(back.findJoint("LeftKnee"))].parent, back.findJoint("Left"));
+}
+}  // namespace
+}  // namespace s4d
