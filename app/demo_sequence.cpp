@@ -18,7 +18,10 @@ fs::path demoSequenceDir() {
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) base = x;
   else if (const char* h = std::getenv("HOME"); h && *h) base = fs::path(h) / ".cache";
   else base = fs::temp_directory_path();
-  return base / "sloper4d-studio" / (std::string("demo-v") + S4D_VERSION_STRING) / "seq001_synth";
+  return base / "sloper4d-studio" /
+         (std::string("demo-v") + S4D_VERSION_STRING + "-r" +
+          std::to_string(synth::kGeneratorRevision)) /
+         "seq001_synth";
 }
 
 bool demoSequenceReady(const fs::path& dir) {

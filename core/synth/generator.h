@@ -12,6 +12,10 @@
 
 namespace s4d::synth {
 
+// Bumped whenever the generated data changes for the same options (caches of generated
+// sequences, such as the demo's, are keyed by it).
+inline constexpr int kGeneratorRevision = 2;
+
 struct SynthSummary {
   std::filesystem::path sequenceDir;
   int lidarFrames = 0;
