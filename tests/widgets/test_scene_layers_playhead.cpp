@@ -6,6 +6,7 @@
 #include <vtkRenderer.h>
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QSignalSpy>
 #include <QTest>
 
