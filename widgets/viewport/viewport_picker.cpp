@@ -32,13 +32,15 @@ ViewportPicker::ViewportPicker(ViewportWidget* viewport, ViewportPickerOptions o
   marker_->GetProperty()->SetAmbient(0.6);
   marker_->PickableOff();
   marker_->VisibilityOff();
-  viewport_->renderer()->AddActor(marker_);
+  renderer_ = viewport_->renderer();
+  interactor_ = viewport_->interactor();
+  renderer_->AddActor(marker_);
   hoverTimer_.setSingleShot(true);
   hoverTimer_.setInterval(options_.hoverIntervalMs);
   connect(&hoverTimer_, &QTimer::timeout, this, &ViewportPicker::onHoverTimer);
   callback_->SetClientData(this);
   callback_->SetCallback(&ViewportPicker::onEvent);
-  if (vtkRenderWindowInteractor* iren = viewport_->interactor()) {
+  if (vtkRenderWindowInteractor* iren = interactor_.Get()) {
     iren->AddObserver(vtkCommand::LeftButtonPressEvent, callback_);
     iren->AddObserver(vtkCommand::LeftButtonReleaseEvent, callback_);
     iren->AddObserver(vtkCommand::MouseMoveEvent, callback_);
@@ -46,8 +48,8 @@ ViewportPicker::ViewportPicker(ViewportWidget* viewport, ViewportPickerOptions o
 }
 
 ViewportPicker::~ViewportPicker() {
-  if (vtkRenderWindowInteractor* iren = viewport_->interactor()) iren->RemoveObserver(callback_);
-  viewport_->renderer()->RemoveActor(marker_);
+  if (interactor_) interactor_->RemoveObserver(callback_);
+  renderer_->RemoveActor(marker_);
 }
 
 void ViewportPicker::addTarget(vtkActor* actor, const QString& name) {

@@ -17,6 +17,8 @@
 class vtkActor;
 class vtkCallbackCommand;
 class vtkObject;
+class vtkRenderWindowInteractor;
+class vtkRenderer;
 class vtkSphereSource;
 
 namespace s4d::ui {
@@ -61,6 +63,10 @@ class ViewportPicker : public QObject {
   vtkSmartPointer<vtkCallbackCommand> callback_;
   vtkSmartPointer<vtkSphereSource> markerSource_;
   vtkSmartPointer<vtkActor> marker_;
+  // Held here: the picker is a child of the viewport and outlives the viewport's own
+  // destructor body, so it must not reach the renderer through the viewport then.
+  vtkSmartPointer<vtkRenderer> renderer_;
+  vtkSmartPointer<vtkRenderWindowInteractor> interactor_;
   PointPick selection_;
   QTimer hoverTimer_;
   int pressX_ = 0, pressY_ = 0, hoverX_ = 0, hoverY_ = 0;
