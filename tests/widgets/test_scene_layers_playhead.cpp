@@ -39,10 +39,9 @@ class SceneLayersPlayheadTest : public QObject {
   void initTestCase() {
     dir_ = std::make_unique<s4d::test::TempDir>("layers");
     s4d::NullJobContext job;
-    s4d::synth::generateCapture(s4d::synth::lightSynthOptions(6), dir_->path(), job);
-    for (const auto& e : std::filesystem::directory_iterator(dir_->path()))
-      if (e.is_directory()) seqDir_ = e.path();
-    QVERIFY(!seqDir_.empty());
+    seqDir_ =
+        s4d::synth::generateCapture(s4d::synth::lightSynthOptions(6), dir_->path(), job).sequenceDir;
+    QVERIFY(std::filesystem::is_directory(seqDir_ / "lidar_data"));
   }
 
   void layersFollowThePlayhead() {
