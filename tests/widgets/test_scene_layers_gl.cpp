@@ -31,8 +31,9 @@ using s4d::ui::ViewportWidget;
 
 namespace {
 
+// The clear colour is exactly (0, 0, 255); the blue end of a colour map is not.
 bool isBackground(QColor c) {
-  return c.red() < 30 && c.green() < 30 && c.blue() > 150;
+  return c.red() < 6 && c.green() < 6 && c.blue() > 249;
 }
 
 // A 2 m x 2 m grid of points on z = 0, `step` apart.

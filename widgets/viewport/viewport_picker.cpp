@@ -40,6 +40,9 @@ ViewportPicker::ViewportPicker(ViewportWidget* viewport, ViewportPickerOptions o
   connect(&hoverTimer_, &QTimer::timeout, this, &ViewportPicker::onHoverTimer);
   callback_->SetClientData(this);
   callback_->SetCallback(&ViewportPicker::onEvent);
+  // Passive: the trackball style grabs the interactor's focus on a button press, and then
+  // only passive observers still see the release.
+  callback_->PassiveObserverOn();
   if (vtkRenderWindowInteractor* iren = interactor_.Get()) {
     iren->AddObserver(vtkCommand::LeftButtonPressEvent, callback_);
     iren->AddObserver(vtkCommand::LeftButtonReleaseEvent, callback_);
