@@ -11,6 +11,7 @@
 #include "core/labels/labels.h"
 #include "core/npz/npz.h"
 #include "core/pointcloud/scene_lod.h"
+#include "core/project/project_paths.h"
 #include "core/sequence/sequence.h"
 
 namespace s4d::app {
@@ -143,8 +144,12 @@ SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptio
   if (options.loadSceneMap && !seq.layout().sceneMap.empty()) {
     SubJobContext lodJob(job, 0.2, 1.0);
     attempt("scene map", [&] {
+      SceneLodOptions lod;
+      const std::filesystem::path project =
+          options.projectFile.empty() ? seq.layout().defaultProjectFile() : options.projectFile;
+      lod.cacheDir = projectCacheDir(project, "lod");
       out.sceneLod =
-          std::make_shared<const SceneLod>(openSceneLod(seq.layout().sceneMap, {}, lodJob));
+          std::make_shared<const SceneLod>(openSceneLod(seq.layout().sceneMap, lod, lodJob));
     });
   }
   job.reportProgress(1.0, "done");

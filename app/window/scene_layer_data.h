@@ -34,6 +34,9 @@ struct SceneLayerDataOptions {
   // SMPL-layout body model (.npz); empty: $S4D_SMPL_MODEL, else the procedural body the
   // synthetic generator uses (a stand-in for real captures without a model file).
   std::filesystem::path bodyModel;
+  // The project file whose cache folder holds the scene map's levels of detail (built once,
+  // beside the project); empty: the sequence's default project path.
+  std::filesystem::path projectFile;
 };
 
 // A motion indexed by LiDAR frame: frame i has poses[row[i]] (row -1: no body there).

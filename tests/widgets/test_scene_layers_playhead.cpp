@@ -14,6 +14,8 @@
 #include "app/window/scene_layers_controller.h"
 #include "core/base/error.h"
 #include "core/npz/npz.h"
+#include "core/pointcloud/scene_lod.h"
+#include "core/project/project_paths.h"
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
@@ -39,8 +41,8 @@ class SceneLayersPlayheadTest : public QObject {
   void initTestCase() {
     dir_ = std::make_unique<s4d::test::TempDir>("layers");
     s4d::NullJobContext job;
-    seqDir_ =
-        s4d::synth::generateCapture(s4d::synth::lightSynthOptions(6), dir_->path(), job).sequenceDir;
+    seqDir_ = s4d::synth::generateCapture(s4d::synth::lightSynthOptions(6), dir_->path(), job)
+                  .sequenceDir;
     QVERIFY(std::filesystem::is_directory(seqDir_ / "lidar_data"));
   }
 
@@ -61,6 +63,10 @@ class SceneLayersPlayheadTest : public QObject {
     QVERIFY(data);
     QVERIFY2(data->problems.empty(), data->problems.empty() ? "" : data->problems.front().c_str());
     QVERIFY(data->sceneLod);
+    // The levels of detail are cached beside the project, not in the user's home.
+    QCOMPARE(QString::fromStdString(data->sceneLod->cachePath.parent_path().string()),
+             QString::fromStdString(
+                 s4d::projectCacheDir(seq->layout().defaultProjectFile(), "lod").string()));
     QVERIFY(c.sceneMap()->level() >= 0);
     QVERIFY(c.sceneMap()->pointCount() <= 1'500'000);
     QVERIFY(!data->imu.empty());
