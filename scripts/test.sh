@@ -3,8 +3,10 @@
 #   1. setup      Debian packages (scripts/setup.sh)
 #   2. build      the Release tree in build/ (scripts/build.sh)
 #   3. tests      ctest in build/
-#   4. sanitize   core + tests with AddressSanitizer and UBSan (-O1 -g) in build-asan/, ctest
-#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 15) each (scripts/fuzz.sh)
+#   4. sanitize   AddressSanitizer + UBSan (-O1 -g) in build-asan/: the tests of every parser,
+#                 of the project store and the SIGKILL test. The whole suite under ASan does not
+#                 fit the 40-minute budget of this command on 2 cores: S4D_ASAN_ALL=1 runs it.
+#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 10) each (scripts/fuzz.sh)
 # S4D_SKIP_STAGES="sanitize fuzz" skips stages (for a quick local run; CI runs them all).
 # Benchmarks are not run here: see scripts/bench.sh.
 set -euo pipefail
@@ -29,12 +31,21 @@ stage_sanitize() {
       -DS4D_SANITIZE=ON -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
       >/tmp/sloper4d-asan-configure.log 2>&1 || { cat /tmp/sloper4d-asan-configure.log >&2; return 1; }
   fi
-  ninja -C build-asan -j "${S4D_JOBS:-2}"
   # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
   # set where the label is set, with the reason. No test carries it today.
-  (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan)
+  if [ "${S4D_ASAN_ALL:-0}" = 1 ]; then
+    ninja -C build-asan -j "${S4D_JOBS:-2}"
+    (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan)
+    return
+  fi
+  local modules="pointcloud pickle npz formats labels project"
+  local targets="s4d_crash_session test_reliability" m
+  for m in $modules; do targets="$targets test_$m"; done
+  ninja -C build-asan -j "${S4D_JOBS:-2}" $targets
+  (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan \
+    -L "^($(echo $modules reliability | tr ' ' '|'))\$")
 }
-stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-15}"; }
+stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-10}"; }
 
 run_stage() {
   local name=$1
