@@ -42,8 +42,12 @@ stage_sanitize() {
   local targets="s4d_crash_session test_reliability" m
   for m in $modules; do targets="$targets test_$m"; done
   ninja -C build-asan -j "${S4D_JOBS:-2}" $targets
-  (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan \
-    -L "^($(echo $modules reliability | tr ' ' '|'))\$")
+  # Each module's gtest binary runs all of its tests (ctest labels carry no module name).
+  for m in $modules; do
+    echo "--- asan: test_$m"
+    (cd build-asan && "bin/test_$m" --gtest_brief=1) || return 1
+  done
+  (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -L reliability)
 }
 stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-10}"; }
 
