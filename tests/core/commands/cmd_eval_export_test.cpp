@@ -14,19 +14,15 @@
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
 #include "test_support.h"
+#include "tests/core/commands/command_runner.h"
 
 namespace s4d::cli {
 namespace {
 
 int run(const std::string& name, const std::vector<std::string>& args, std::string& out) {
-  registerBuiltinCommands();
-  const CommandInfo* c = findCommand(name);
-  if (!c) return -100;
-  std::ostringstream o, e;
-  NullJobContext job;
-  CommandContext ctx{args, o, e, job};
-  const int code = runCommand(*c, ctx);
-  out = o.str() + e.str();
+  std::string err;
+  const int code = runNamedCommand(name, args, out, err);
+  out += err;
   return code;
 }
 

@@ -7,21 +7,13 @@
 #include "core/commands/command.h"
 #include "core/synth/synth_options.h"
 #include "test_support.h"
+#include "tests/core/commands/command_runner.h"
 
 namespace s4d::cli {
 namespace {
 
 int run(const std::vector<std::string>& args, std::string& out, std::string& err) {
-  registerBuiltinCommands();
-  const CommandInfo* c = findCommand("synth");
-  if (!c) return -100;
-  std::ostringstream o, e;
-  NullJobContext job;
-  CommandContext ctx{args, o, e, job};
-  const int code = runCommand(*c, ctx);
-  out = o.str();
-  err = e.str();
-  return code;
+  return runNamedCommand("synth", args, out, err);
 }
 
 TEST(CmdSynth, WritesALightSequenceAndReportsJson) {
