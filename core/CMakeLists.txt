@@ -20,7 +20,7 @@ s4d_core_module(synth DEPENDS s4d_body s4d_pointcloud s4d_video s4d_labels s4d_f
 s4d_core_module(sync DEPENDS s4d_model s4d_body s4d_labels s4d_formats nlohmann_json::nlohmann_json)  # jump peaks, clock models
 s4d_core_module(calib DEPENDS s4d_model s4d_points opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                 opencv_videoio nlohmann_json::nlohmann_json)  # intrinsics, PnP, ground plane, R_WI
-s4d_core_module(track DEPENDS s4d_model s4d_formats)          # 2D tracker, track edits
+s4d_core_module(track DEPENDS s4d_model s4d_formats s4d_project)  # 2D tracker, track edits (undoable)
 s4d_core_module(eval DEPENDS s4d_model s4d_body s4d_formats s4d_pickle s4d_track)  # MPJPE, APE/RPE, MOT metrics
 s4d_core_module(overlay DEPENDS s4d_model s4d_body s4d_labels s4d_formats s4d_track)  # 2D overlays of a video frame
 s4d_core_module(mocap DEPENDS s4d_body s4d_formats s4d_npz)  # BVH skeleton motion to SMPL
