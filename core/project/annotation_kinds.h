@@ -39,8 +39,13 @@ inline constexpr const char* kBookmark = "review.bookmark";
 inline constexpr const char* kReviewItem = "review.item";
 
 // --- frame_items table: (kind, track, frame) -> value
-// {"box": [x1, y1, x2, y2], "conf": c, "source": "detector"|"manual"}
+// {"box": [x1, y1, x2, y2], "conf": c, "source": "detector"|"manual"|"interpolated",
+//  "keypoints": 17 x [x, y, conf] (optional, the detector's COCO skeleton)}; track = the
+// 2D track ID, frame = 0-based video frame (one box per track and frame)
 inline constexpr const char* kTrackBox = "track.box";
+// {"state": "outside"|"occluded"}: the annotator says track `track` is out of the image or
+// hidden on that video frame (so a missing box there is right, not a check failure)
+inline constexpr const char* kTrackState = "track.state";
 // {"keypoints": 17 x [x, y, conf]}
 inline constexpr const char* kKeypointEdit = "track.keypoints";
 // {"removed": [point indices], "added": [[x, y, z], ...], "invalid": bool} for track 0 =
