@@ -26,6 +26,8 @@ class PlaybackController : public QObject {
 
   void setLoopRange(int first, int last);  // inclusive; first > last clears it
   bool hasLoop() const { return loopFirst_ <= loopLast_; }
+  int loopFirst() const { return loopFirst_; }  // meaningful when hasLoop()
+  int loopLast() const { return loopLast_; }
 
  public slots:
   void setCurrentFrame(int frame);
