@@ -1,6 +1,7 @@
 #include "core/base/file_util.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,7 +21,8 @@ std::vector<std::uint8_t> readFileBytes(const fs::path& path) {
   const auto size = static_cast<std::size_t>(in.tellg());
   std::vector<std::uint8_t> bytes(size);
   in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+  if (size > 0 &&
+      !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
     throw FormatError(path.string(), "read failed");
   return bytes;
 }
@@ -35,7 +37,8 @@ void writeFileAtomic(const fs::path& path, std::string_view data) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   const fs::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw FormatError(path.string(), std::string("cannot write: ") + std::strerror(errno));
+  if (fd < 0)
+    throw FormatError(path.string(), std::string("cannot write: ") + std::strerror(errno));
   std::size_t done = 0;
   while (done < data.size()) {
     const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
@@ -48,13 +51,57 @@ void writeFileAtomic(const fs::path& path, std::string_view data) {
     }
     done += static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
+  // A full disk may only show at fsync or close: the old file must then stay.
+  const bool synced = ::fsync(fd) == 0;
+  const std::string syncError = synced ? "" : std::strerror(errno);
+  const bool closed = ::close(fd) == 0;
+  if (!synced || !closed) {
+    fs::remove(tmp, ec);
+    throw FormatError(path.string(),
+                      "write failed: " + (synced ? std::string(std::strerror(errno)) : syncError));
+  }
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
     throw FormatError(path.string(), "cannot replace: " + ec.message());
   }
+  syncDirectory(path.has_parent_path() ? path.parent_path() : fs::path("."));
+}
+
+void syncDirectory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+bool isStaleTemporaryName(const std::string& name) {
+  std::size_t digits = name.size();
+  while (digits > 0 && name[digits - 1] >= '0' && name[digits - 1] <= '9') --digits;
+  if (digits == name.size() || name.size() - digits > 9) return false;
+  const std::string prefix = name.substr(0, digits);
+  const auto endsWith = [&](const char* tag) {
+    const std::size_t n = std::strlen(tag);
+    return prefix.size() > n && prefix.compare(prefix.size() - n, n, tag) == 0;
+  };
+  if (!endsWith(".tmp-") && !endsWith(".part-")) return false;
+  const long pid = std::stol(name.substr(digits));
+  if (pid <= 0) return false;
+  // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: alive, not ours).
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+std::vector<fs::path> removeStaleTemporaries(const fs::path& dir) {
+  std::vector<fs::path> removed;
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec);
+  if (ec) return removed;
+  for (const auto& entry : it) {
+    if (!entry.is_regular_file(ec)) continue;
+    if (!isStaleTemporaryName(entry.path().filename().string())) continue;
+    if (fs::remove(entry.path(), ec)) removed.push_back(entry.path());
+  }
+  return removed;
 }
 
 }  // namespace s4d

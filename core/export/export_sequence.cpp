@@ -3,6 +3,8 @@
 #include <sstream>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
+#include "core/base/log.h"
 #include "core/body/procedural_body.h"
 #include "core/export/labels_export.h"
 #include "core/export/motion_sources.h"
@@ -15,6 +17,9 @@ namespace {
 void prepareOutDir(const std::filesystem::path& out, bool force) {
   if (std::filesystem::exists(out)) {
     if (!std::filesystem::is_directory(out)) throw FormatError(out.string(), "is not a folder");
+    // A killed earlier export may have left its temporaries; they are nobody's work.
+    for (const auto& stale : removeStaleTemporaries(out))
+      log::info("export: removed the stale temporary ", stale.string());
     if (!force && !std::filesystem::is_empty(out)) {
       throw FormatError(out.string(), "folder is not empty (pass --force to write into it)");
     }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 
 namespace s4d {
 
@@ -52,6 +53,7 @@ void AtomicFileWriter::commit() {
     std::filesystem::remove(tmp_, ec);
     throw FormatError(path_.string(), "cannot finish writing the file");
   }
+  syncDirectory(path_.has_parent_path() ? path_.parent_path() : std::filesystem::path("."));
 }
 
 }  // namespace s4d

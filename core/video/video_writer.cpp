@@ -1,11 +1,13 @@
 #include "core/video/video_writer.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <system_error>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/log.h"
 #include "core/video/ffmpeg_common.h"
 
@@ -187,9 +189,16 @@ void VideoWriter::close() {
   ret = avio_closep(&d.oc->pb);
   if (ret < 0) d.fail("cannot close the file", ret);
   d.oc.reset();
+  // FFmpeg closed the file without fsync: sync it so the rename never exposes a file whose
+  // data is still only in the page cache.
+  const int fd = ::open(d.tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw FormatError(d.file, "cannot flush the finished video to disk");
   std::error_code ec;
   fs::rename(d.tmp, d.path, ec);
   if (ec) throw FormatError(d.file, "cannot move the finished video into place: " + ec.message());
+  syncDirectory(d.path.has_parent_path() ? d.path.parent_path() : fs::path("."));
   d.closed = true;
 }
 

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -20,6 +22,34 @@ TEST(FileUtil, AtomicWriteReplacesWholeFileAndLeavesNoTemporary) {
   int entries = 0;
   for (auto& e : std::filesystem::directory_iterator(file.parent_path())) (void)e, ++entries;
   EXPECT_EQ(entries, 1);
+}
+
+TEST(FileUtil, StaleTemporariesAreThoseOfDeadWriters) {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);  // reaped: no process has this pid now
+  const std::string dead = std::to_string(child);
+  const std::string alive = std::to_string(::getpid());
+  EXPECT_TRUE(isStaleTemporaryName("a.pkl.tmp-" + dead));
+  EXPECT_TRUE(isStaleTemporaryName("v.mp4.part-" + dead));
+  EXPECT_FALSE(isStaleTemporaryName("a.pkl.tmp-" + alive));  // a live writer's
+  EXPECT_FALSE(isStaleTemporaryName("a.pkl.tmp-"));
+  EXPECT_FALSE(isStaleTemporaryName(".tmp-" + dead));         // no file name before it
+  EXPECT_FALSE(isStaleTemporaryName("a.pkl.tmpx" + dead));
+  EXPECT_FALSE(isStaleTemporaryName("frame_" + dead + ".pcd"));
+  EXPECT_FALSE(isStaleTemporaryName("a.tmp-12345678901234"));  // not a pid
+
+  test::TempDir dir;
+  writeFileAtomic(dir / "keep.txt", "mine");
+  writeFileAtomic(dir / ("keep.txt.tmp-" + dead), "half");
+  writeFileAtomic(dir / ("keep.txt.tmp-" + alive), "in progress");
+  std::filesystem::create_directories(dir / ("sub.tmp-" + dead));  // folders are left alone
+  const auto removed = removeStaleTemporaries(dir.path());
+  ASSERT_EQ(removed.size(), 1u);
+  EXPECT_EQ(removed[0].filename().string(), "keep.txt.tmp-" + dead);
+  EXPECT_TRUE(std::filesystem::exists(dir / ("keep.txt.tmp-" + alive)));
+  EXPECT_TRUE(std::filesystem::exists(dir / "keep.txt"));
+  EXPECT_TRUE(removeStaleTemporaries(dir / "missing").empty());
 }
 
 TEST(FileUtil, MissingFileErrorNamesTheFile) {

@@ -3,6 +3,8 @@
 // video, the report, and the refusal to overwrite.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 
@@ -353,6 +355,32 @@ TEST(ExportSequence, RefusesANonEmptyFolderUnlessForced) {
   EXPECT_THROW(ExportParts::parse("labels,pictures"), InvalidArgument);
   const ExportParts some = ExportParts::parse("video,report");
   EXPECT_TRUE(some.video && some.report && !some.labels && !some.tracks && !some.trajectories);
+}
+
+// A pid that no process has any more: a child that has exited and been reaped.
+static int deadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return static_cast<int>(child);
+}
+
+TEST(ExportSequence, AKilledExportsTemporariesDoNotBlockTheNextExport) {
+  test::TempDir dir("exstale");
+  const auto out = dir / "out";
+  std::filesystem::create_directories(out);
+  const std::string dead = std::to_string(deadPid());
+  writeFileAtomic(out / ("seq001_synth_labels.pkl.tmp-" + dead), "half a pickle");
+  writeFileAtomic(out / ("seq001_synth_overlay.mp4.part-" + dead), "half a video");
+  const auto r = run(out, "tracks");  // no --force needed: only dead temporaries were there
+  EXPECT_FALSE(hasTempFiles(out));
+  EXPECT_FALSE(std::filesystem::exists(out / ("seq001_synth_overlay.mp4.part-" + dead)));
+  ASSERT_EQ(r.files.size(), 1u);
+  // A live writer's temporary (this process) is somebody's work in progress: refused.
+  const auto out2 = dir / "out2";
+  std::filesystem::create_directories(out2);
+  writeFileAtomic(out2 / ("x.pkl.tmp-" + std::to_string(::getpid())), "in progress");
+  EXPECT_THROW(run(out2, "tracks"), FormatError);
 }
 
 TEST(ExportSequence, CancelLeavesNoHalfVideo) {
