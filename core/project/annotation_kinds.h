@@ -37,6 +37,11 @@ inline constexpr const char* kPerformerTrack = "track.performer";
 inline constexpr const char* kBookmark = "review.bookmark";
 // key = id: {"frame": f, "problem": text, "state": "open"|"done"}
 inline constexpr const char* kReviewItem = "review.item";
+// key = "<lidar frame index>": the pose scan-to-map registration proposes for a frame the
+// trajectory check flagged (core/mapping): {"frame": f, "frame_id": id, "time": t,
+// "pose": [x, y, z, qx, qy, qz, qw] sensor -> world, "given": same for the trajectory's pose,
+// "translation_error": m, "rotation_error_deg": deg, "state": "proposed"|"accepted"}
+inline constexpr const char* kTrajRefined = "traj.refined";
 
 // --- frame_items table: (kind, track, frame) -> value
 // {"box": [x1, y1, x2, y2], "conf": c, "source": "detector"|"manual"|"interpolated",
