@@ -24,6 +24,9 @@ void registerBuiltinCommands() {
   registerExportCommand();
   registerSegmentCommand();
   registerFitCommand();
+  registerMapCommand();
+  registerRegisterCommand();
+  registerTrajcheckCommand();
 }
 
 }  // namespace s4d::cli

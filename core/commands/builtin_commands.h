@@ -18,5 +18,8 @@ void registerEvalCommand();
 void registerExportCommand();
 void registerSegmentCommand();
 void registerFitCommand();
+void registerMapCommand();
+void registerRegisterCommand();
+void registerTrajcheckCommand();
 
 }  // namespace s4d::cli

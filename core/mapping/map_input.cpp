@@ -1,0 +1,61 @@
+#include "core/mapping/map_input.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/base/error.h"
+#include "core/formats/trajectory_io.h"
+
+namespace s4d::mapping {
+
+namespace fs = std::filesystem;
+
+std::shared_ptr<const PointCloud> MapInput::worldFrame(std::size_t i) const {
+  auto frame = frames->frame(i);
+  if (coordinates == FrameCoordinates::World) return frame;
+  auto moved = std::make_shared<PointCloud>(*frame);
+  const Eigen::Isometry3f t = sensorToWorld(i).cast<float>();
+  for (auto& p : moved->xyz) p = t * p;
+  return moved;
+}
+
+MapInput openMapInput(const fs::path& framesDir, const fs::path& trajectoryFile,
+                      const MapInputOptions& options) {
+  std::error_code ec;
+  if (!fs::is_directory(framesDir, ec))
+    throw FormatError(framesDir.string(), "no LiDAR frame folder (lidar_frames_rot)");
+  if (!fs::is_regular_file(trajectoryFile, ec))
+    throw FormatError(trajectoryFile.string(),
+                      "missing: the scene map needs the sensor trajectory (lidar_trajectory.txt)");
+  MapInput in;
+  in.framesDir = framesDir;
+  in.trajectoryFile = trajectoryFile;
+  in.coordinates = options.coordinates;
+  LidarFrameFolderOptions folderOptions;
+  folderOptions.cacheBytes = options.cacheBytes;
+  in.frames = std::make_unique<LidarFrameFolder>(framesDir, folderOptions);
+  in.poses = readSloperTrajectory(trajectoryFile);  // FormatError on NaN / bad lines
+  const std::string traj = trajectoryFile.string();
+  if (in.frames->empty()) throw FormatError(framesDir.string(), "no .pcd frames");
+  if (in.poses.size() != in.frames->size())
+    throw FormatError(traj, std::to_string(in.poses.size()) + " poses for " +
+                                std::to_string(in.frames->size()) + " frames in " +
+                                framesDir.string() + " (one pose per frame expected)");
+  for (std::size_t i = 0; i < in.poses.size(); ++i) {
+    const TimedPose& p = in.poses[i];
+    if (!p.translation.allFinite() || !p.rotation.coeffs().allFinite())
+      throw FormatError(traj, "pose " + std::to_string(i) + " is not finite");
+    if (std::abs(p.time - in.frames->time(i)) > options.maxTimeMismatch)
+      throw FormatError(traj, "pose " + std::to_string(i) + " at t=" + std::to_string(p.time) +
+                                  " does not match frame " +
+                                  in.frames->entry(i).path.filename().string());
+  }
+  return in;
+}
+
+MapInput openSequenceMapInput(const fs::path& sequenceRoot, const MapInputOptions& options) {
+  const fs::path lidar = sequenceRoot / "lidar_data";
+  return openMapInput(lidar / "lidar_frames_rot", lidar / "lidar_trajectory.txt", options);
+}
+
+}  // namespace s4d::mapping

@@ -1,0 +1,22 @@
+#pragma once
+// Puts the frames the trajectory check flagged into a project as review items (and their
+// registered poses as traj.refined proposals), all in ONE undoable step.
+
+#include <cstddef>
+#include <string>
+
+#include "core/mapping/trajectory_check.h"
+#include "core/project/undo_stack.h"
+
+namespace s4d::mapping {
+
+// Key of the review item of a flagged frame: "trajcheck/<frame index>" (also the traj.refined
+// key is "<frame index>").
+std::string trajectoryReviewKey(std::size_t frame);
+
+// Pushes one macro command that sets, for every flagged frame, review.item
+// {"frame", "problem", "state": "open"} and traj.refined (annotation_kinds.h). Returns the
+// number of frames written; nothing is pushed when none is flagged.
+std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& result);
+
+}  // namespace s4d::mapping
