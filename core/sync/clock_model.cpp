@@ -96,15 +96,22 @@ ClockFit fitClock(std::vector<PeakPair> pairs, const ClockFitOptions& options) {
       throw InvalidArgument("fitClock: two peaks at stream time " +
                             std::to_string(pairs[i].stream) + " map to different master times");
 
-  // Greedy segmentation: a pair far off the model of its segment so far starts a new one.
+  // Greedy segmentation: pairs far off the model of their segment so far, all by about the
+  // same amount, start a new one (a single far pair stays: an outlier shows as its residual).
   std::vector<std::size_t> bounds{0};
+  const std::size_t need = static_cast<std::size_t>(std::max(1, options.minPairsAfterDrop));
   for (std::size_t i = 1; i < pairs.size() && options.detectFrameDrops; ++i) {
     const std::vector<std::size_t> cur{bounds.back(), i};
     const ClockModel m = fitSegments(pairs, cur, options, nullptr).front();
-    const double gap = pairs[i].stream - pairs[i - 1].stream;
-    const double miss = pairs[i].master - m.toMaster(pairs[i].stream);
-    if (std::abs(miss) > options.dropTolerance + options.maxAbsDrift * std::abs(gap))
-      bounds.push_back(i);
+    auto miss = [&](std::size_t j) { return pairs[j].master - m.toMaster(pairs[j].stream); };
+    auto limit = [&](std::size_t j) {
+      return options.dropTolerance + options.maxAbsDrift * (pairs[j].stream - pairs[i - 1].stream);
+    };
+    if (std::abs(miss(i)) <= limit(i) || i + need > pairs.size()) continue;
+    bool consistent = true;
+    for (std::size_t j = i + 1; j < i + need && consistent; ++j)
+      consistent = std::abs(miss(j)) > limit(j) && std::abs(miss(j) - miss(i)) <= limit(j);
+    if (consistent) bounds.push_back(i);
   }
   bounds.push_back(pairs.size());
 

@@ -42,8 +42,12 @@ struct ClockFitOptions {
   double minDriftSpan = 8.0;
   double maxAbsDrift = 2e-3;  // clock rates never err more (crystal oscillators: < 100 ppm)
   // A pair more than this (seconds, plus maxAbsDrift of the gap) off the model of the pairs
-  // before it starts a new segment: the stream dropped frames in between.
-  double dropTolerance = 0.03;
+  // before it starts a new segment: the stream dropped frames in between. At least one frame
+  // period of the stream (a video peak is timed to about a frame; 0.04 s covers 25 fps and up).
+  double dropTolerance = 0.04;
+  // A drop needs this many consecutive pairs that disagree with the model before them by the
+  // same amount (within dropTolerance): one noisy peak is an outlier, not a lost segment.
+  int minPairsAfterDrop = 2;
   bool detectFrameDrops = true;
 };
 
@@ -53,6 +57,7 @@ struct ClockFit {
   std::vector<int> segmentOfPair;
   std::vector<std::string> notes;  // e.g. "drift not fitted: pairs span 3.2 s"
   double rms() const;
+  bool frameDrop() const { return clock.segments.size() > 1; }
 };
 
 // Least squares per segment: offset from one pair, offset + drift from two or more.

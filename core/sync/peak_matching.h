@@ -21,6 +21,11 @@ struct PeakMatchOptions {
   // mapping fewer stream peaks outside it wins (all sensors record the jumps). NaN = unknown.
   double masterStart = std::numeric_limits<double>::quiet_NaN();
   double masterEnd = std::numeric_limits<double>::quiet_NaN();
+  // Frame drops: stream peaks left unmatched before or after the best alignment may match at
+  // another shift differing by up to this many seconds (0 = off), when at least
+  // minPairsAfterDrop of them do (one stray peak is no evidence of a drop).
+  double maxDropShift = 2.0;
+  int minPairsAfterDrop = 2;
 };
 
 struct PeakMatch {

@@ -171,10 +171,12 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     const BodyModel model =
         o.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(o.modelNpz);
     const FootHeights feet = computeFootHeights(model, motion);
-    for (const JumpPeak& j : detectJumpPeaks(feet, o.imu)) {
-      out.imu.peaks.push_back(j.time);
-      out.imu.peakScores.push_back(1.0);
+    if (!o.imuPeaks.empty()) {
+      out.imu.peaks = o.imuPeaks;
+    } else {
+      for (const JumpPeak& j : detectJumpPeaks(feet, o.imu)) out.imu.peaks.push_back(j.time);
     }
+    out.imu.peakScores.assign(out.imu.peaks.size(), 1.0);
     imuWave.times = feet.times;
     for (std::size_t k = 0; k < feet.times.size(); ++k)
       imuWave.values.push_back(0.5 * (feet.left[k] + feet.right[k]));
@@ -206,6 +208,8 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
         }
       std::vector<double> times(frames);
       for (int j = 0; j < frames; ++j) times[j] = j / fps;
+      // A video peak is timed to about a frame: a drop must exceed one frame period.
+      opt.fit.dropTolerance = std::max(opt.fit.dropTolerance, 1.0 / fps);
       VideoPeakOptions vo = o.video;
       if (vo.imageHeight == 0 && L.rgbInfo) vo.imageHeight = L.rgbInfo->camera.height;
       const std::vector<std::optional<Box2d>> boxes = performerBoxes(dets, hints, frames);

@@ -21,6 +21,8 @@ struct SequenceSyncOptions {
   std::filesystem::path modelNpz;  // SMPL-layout body model; empty = the procedural body
   // The annotator's peak times (master clock / video clock); empty = the suggestions.
   std::vector<double> lidarPeaks, videoPeaks;
+  // The annotator's IMU peak times (mocap clock); empty = the jumps the public rule finds.
+  std::vector<double> imuPeaks;
   JumpPeakOptions imu;
   LidarPeakOptions lidar;
   VideoPeakOptions video;

@@ -95,6 +95,9 @@ void checkSeed(std::uint64_t seed) {
         static_cast<unsigned long long>(seed), st->stream.c_str(), st->peaks.size(),
         st->match.pairs.size(), (m.offset - offset) * 1e3, (m.drift - drift) * 1e6,
         st->fit->rms() * 1e3);
+    for (const PeakPair& p : st->match.pairs)
+      std::printf("  pair %.4f -> %.4f\n", p.stream, p.master - 1634710215.0);
+    for (const std::string& n : st->fit->notes) std::printf("  note: %s\n", n.c_str());
     EXPECT_EQ(st->fit->clock.segments.size(), 1u) << st->stream;
     EXPECT_NEAR(m.offset, offset, 0.015) << st->stream;
     EXPECT_NEAR(m.drift, drift, 100e-6) << st->stream;

@@ -90,6 +90,24 @@ TEST(ClockModel, FrameDropMakesTwoSegments) {
   EXPECT_EQ(nearestStreamFrame(fit.clock, 50.0, 100, 4000), -1);
 }
 
+TEST(ClockModel, OneNoisyPeakIsAnOutlierNotAFrameDrop) {
+  // Video peaks timed to a frame (33 ms) with one 45 ms outlier: still one segment.
+  std::vector<PeakPair> pairs{{2, 102.01}, {6, 106.0}, {10, 110.045}, {14, 113.99}, {18, 118.0}};
+  const ClockFit fit = fitClock(pairs);
+  EXPECT_EQ(fit.clock.segments.size(), 1u);
+  EXPECT_FALSE(fit.frameDrop());
+  EXPECT_GT(fit.residuals[2], 0.03);  // the outlier shows as its residual
+  // The last pair alone disagreeing (nothing after it to confirm a drop): one segment.
+  pairs = {{2, 102}, {6, 106}, {10, 110}, {14, 114.2}};
+  EXPECT_FALSE(fitClock(pairs).frameDrop());
+  // A consistent 0.2 s loss seen by the last two pairs: two segments.
+  pairs = {{2, 102}, {6, 106}, {10, 110.2}, {14, 114.2}};
+  const ClockFit drop = fitClock(pairs);
+  ASSERT_TRUE(drop.frameDrop());
+  EXPECT_NEAR(drop.clock.segments[1].model.offset - drop.clock.segments[0].model.offset, 0.2, 1e-9);
+  EXPECT_NEAR(drop.clock.segments[1].streamStart, 8.0, 1e-12);
+}
+
 TEST(PeakMatching, DifferentCountsByIntervals) {
   const std::vector<double> master{1000.8, 1001.85, 1004.1, 1015.15};
   // The stream missed the first jump and saw a spurious one.
