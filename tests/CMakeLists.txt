@@ -31,6 +31,9 @@ foreach(_m IN ITEMS points calib track eval overlay detect mapping fit export mo
   endif()
 endforeach()
 
+# The track editor's measured quality is scored with the MOT metrics.
+target_link_libraries(test_track PRIVATE s4d_eval)
+
 # Crash safety: the SIGKILL session test and its child program.
 add_subdirectory(reliability)
 if(S4D_BUILD_FUZZ)
