@@ -1,0 +1,173 @@
+// The track editor offscreen on a generated sequence: Ctrl+T tracks the detections into the
+// project, a track is picked in the video pane and in the Tracks dock, Alt+M splits it at
+// the playhead, M merges the picked pair, Ctrl+Z undoes, P marks the performer; after each
+// step the project's track.box items, the dock and the timeline's tracks lane agree.
+#include <QAction>
+#include <QApplication>
+#include <QSignalSpy>
+#include <QTest>
+
+#include "app/project/project_session.h"
+#include "app/window/action_registry.h"
+#include "app/window/main_window.h"
+#include "app/window/review_panes_controller.h"
+#include "app/window/sequence_view_controller.h"
+#include "app/window/track_edit_controller.h"
+#include "core/project/annotation_kinds.h"
+#include "core/project/project_store.h"
+#include "core/synth/generator.h"
+#include "core/synth/synth_options.h"
+#include "core/track/project_tracks.h"
+#include "core/track/track_set.h"
+#include "test_support.h"
+#include "widgets/panels/track_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
+#include "widgets/video/video_pane.h"
+
+using namespace s4d;
+
+class TrackEditorTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<test::TempDir> dir_;
+  QString seq_;
+  std::unique_ptr<app::MainWindow> w_;
+  app::TrackEditController* tracks_ = nullptr;
+
+  ProjectStore& store() { return w_->project()->store(); }
+  int boxesOf(int id) {
+    return static_cast<int>(store().trackItems(annotation_kinds::kTrackBox, id).size());
+  }
+  // A registered action with a shortcut, triggered as its key would (offscreen windows are
+  // not always active, so the key itself may not reach a window shortcut).
+  void press(const char* actionId) {
+    QAction* a = w_->actions()->action(actionId);
+    QVERIFY2(a, actionId);
+    QVERIFY2(!a->shortcut().isEmpty(), actionId);
+    a->trigger();
+  }
+
+ private slots:
+  void initTestCase() {
+    dir_ = std::make_unique<test::TempDir>("trackeditor");
+    synth::SynthOptions o = synth::lightSynthOptions(6.0);
+    o.lidarBeams = 16;
+    o.lidarColumns = 256;
+    NullJobContext job;
+    seq_ = QString::fromStdString(
+        synth::generateCapture(o, dir_->path() / "seq", job).sequenceDir.string());
+    w_ = std::make_unique<app::MainWindow>();
+    w_->setProjectFileOverride(QString::fromStdString((dir_->path() / "t.s4dproj").string()));
+    w_->show();
+    QSignalSpy extras(w_->reviewPanes(), &app::ReviewPanesController::extrasLoaded);
+    w_->openSequence(seq_);
+    QVERIFY(extras.wait(60000));
+    QVERIFY(w_->project());
+    tracks_ = w_->findChild<app::TrackEditController*>("trackEditController");
+    QVERIFY(tracks_);
+  }
+  void cleanupTestCase() { w_.reset(); }
+
+  void shortcutsAreRegisteredWithoutConflicts() {
+    for (const char* id : {"tracks.merge", "tracks.split", "tracks.acceptJoin", "tracks.performer",
+                           "tracks.nextEnd", "tracks.prevEnd", "tracks.import", "tracks.reassign",
+                           "tracks.delete", "tracks.interpolate"}) {
+      QAction* a = w_->actions()->action(id);
+      QVERIFY2(a && !a->shortcut().isEmpty(), id);
+      QCOMPARE(w_->actions()->actionForShortcut(a->shortcut()), a);
+    }
+    QCOMPARE(w_->actions()->action("tracks.merge")->shortcut(), QKeySequence("M"));
+    QCOMPARE(w_->actions()->action("tracks.split")->shortcut(), QKeySequence("Alt+M"));
+  }
+
+  void importPickSplitMergeUndoPerformer() {
+    // Ctrl+T: the tracker runs as a job, the import is one undoable step.
+    QSignalSpy changed(tracks_, &app::TrackEditController::tracksChanged);
+    const std::size_t steps = w_->project()->undoStack().count();
+    press("tracks.import");
+    QTRY_VERIFY_WITH_TIMEOUT(!tracks_->tracks().boxes.empty(), 30000);
+    QCOMPARE(w_->project()->undoStack().count(), steps + 1);
+    const auto spans = track::trackSpans(tracks_->tracks().boxes);
+    QVERIFY(!spans.empty());
+    QCOMPARE(tracks_->panel()->trackCount(), static_cast<int>(spans.size()));
+    // The timeline's tracks lane shows the project's tracks.
+    const int laneIndex = w_->timeline()->laneIndex("tracks");
+    QVERIFY(laneIndex >= 0);
+
+    // Pick the longest track by clicking its box in the video pane, at mid-track.
+    track::TrackSpan longest = spans[0];
+    for (const auto& s : spans)
+      if (s.boxCount > longest.boxCount) longest = s;
+    const int T = longest.id;
+    const auto* pb = w_->playback();
+    int lidar = 0;
+    for (int f = 0; f < pb->frameCount(); ++f) {
+      const int v = w_->sequenceView()->videoFrameForTime(pb->frameTimes()[std::size_t(f)]);
+      if (v >= (longest.firstFrame + longest.lastFrame) / 2) {
+        lidar = f;
+        break;
+      }
+    }
+    w_->playback()->setCurrentFrame(lidar);
+    const int videoFrame = tracks_->playheadVideoFrame();
+    w_->reviewPanes()->waitForOverlayIdle();
+    QTRY_VERIFY_WITH_TIMEOUT(w_->reviewPanes()->overlayVideoFrame() == videoFrame, 10000);
+    const Detection* box = nullptr;
+    for (const Detection& d : tracks_->tracks().boxes)
+      if (d.trackId == T && d.frame == videoFrame) box = &d;
+    QVERIFY2(box, "the longest track has a box at the playhead");
+    const double u = (box->box.x1 + box->box.x2) / 2, v = (box->box.y1 + box->box.y2) / 2;
+    emit w_->videoPane()->pixelPicked(u, v);
+    QVERIFY(tracks_->selectedTrack() >= 0);
+    tracks_->pickTrack(T);  // a smaller box in front may have won the click
+    QCOMPARE(tracks_->panel()->selectedTrack(), T);
+
+    // Alt+M: split at the playhead into a new track.
+    const int before = boxesOf(T);
+    press("tracks.split");
+    const int N = track::nextFreeTrackId(tracks_->tracks().boxes) - 1;
+    QVERIFY(N != T);
+    QCOMPARE(boxesOf(T) + boxesOf(N), before);
+    QCOMPARE(static_cast<int>(store().trackItems(annotation_kinds::kTrackBox, N).front().frame),
+             videoFrame);
+    QCOMPARE(tracks_->panel()->trackCount(), static_cast<int>(spans.size()) + 1);
+
+    // Pick the new part, then the old: M merges the first pick into the second.
+    tracks_->pickTrack(N);
+    tracks_->pickTrack(T);
+    QCOMPARE(tracks_->firstPick(), N);
+    press("tracks.merge");
+    QCOMPARE(boxesOf(T), before);
+    QCOMPARE(boxesOf(N), 0);
+
+    // Ctrl+Z undoes the merge: the split is back.
+    QCOMPARE(w_->actions()->action("edit.undo")->shortcut(), QKeySequence(QKeySequence::Undo));
+    w_->actions()->action("edit.undo")->trigger();
+    QCOMPARE(boxesOf(N), before - boxesOf(T));
+    QVERIFY(boxesOf(N) > 0);
+
+    // P marks the selected track as the performer; the dock shows it.
+    tracks_->pickTrack(T);
+    press("tracks.performer");
+    const auto performer = store().get(annotation_kinds::kPerformerTrack, "performer");
+    QVERIFY(performer);
+    QCOMPARE(QString::fromStdString(*performer), QString("{\"track\":%1}").arg(T));
+    QVERIFY(tracks_->tracks().performer == T);
+    const auto& lane = w_->timeline()->lanes()[std::size_t(w_->timeline()->laneIndex("tracks"))];
+    bool highlighted = false;
+    for (const auto& s : lane.spans)
+      highlighted |= s.highlighted && s.label == QString("#%1").arg(T);
+    QVERIFY(highlighted);
+
+    // A refused edit says why and changes nothing.
+    const std::size_t count = w_->project()->undoStack().count();
+    tracks_->pickTrack(T);
+    QVERIFY(!tracks_->setPerformerToSelected());  // already the performer
+    QVERIFY(tracks_->panel()->status().startsWith("Refused"));
+    QCOMPARE(w_->project()->undoStack().count(), count);
+    QVERIFY(changed.count() > 0);
+  }
+};
+
+QTEST_MAIN(TrackEditorTest)
+#include "test_track_editor.moc"
