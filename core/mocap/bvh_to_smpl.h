@@ -51,5 +51,9 @@ BvhToSmplResult convertBvhToSmpl(const BvhMotion& motion, const std::string& sou
 // Writes the motion as core/synth writes mocap_data/<seq>_second.npz: poses (N,72),
 // trans (N,3), betas (10,), mocap_framerate () float64.
 void writeSmplMotionNpz(const std::filesystem::path& path, const SmplMotion& motion);
+// Reads such a file (poses, trans required; betas and mocap_framerate optional, the rate
+// defaulting to 100 Hz). Throws FormatError naming the file for missing arrays, wrong
+// shapes, NaNs or a rate that is not one positive number.
+SmplMotion readSmplMotionNpz(const std::filesystem::path& path);
 
 }  // namespace s4d::mocap

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <vector>
 
 #include "core/base/error.h"
@@ -25,6 +26,41 @@ void writeSmplMotionNpz(const std::filesystem::path& path, const SmplMotion& mot
   npz.add("mocap_framerate",
           NpyArray::fromValues<double>({}, std::vector<double>{motion.framerate}));
   npz.close();
+}
+
+SmplMotion readSmplMotionNpz(const std::filesystem::path& path) {
+  const NpzReader npz(path);
+  for (const char* key : {"poses", "trans"})
+    if (!npz.contains(key)) throw FormatError(path.string(), std::string("no array '") + key + "'");
+  const NpyArray poses = npz.read("poses"), trans = npz.read("trans");
+  poses.expectShape({-1, 72});
+  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
+  poses.expectFinite();
+  trans.expectFinite();
+  SmplMotion m;
+  const std::vector<double> p = poses.toDoubles(), t = trans.toDoubles();
+  m.poses.resize(poses.dim(0));
+  m.trans.resize(poses.dim(0));
+  for (std::size_t k = 0; k < m.poses.size(); ++k) {
+    std::copy_n(p.begin() + 72 * static_cast<std::ptrdiff_t>(k), 72, m.poses[k].begin());
+    m.trans[k] = Eigen::Vector3d(t[3 * k], t[3 * k + 1], t[3 * k + 2]);
+  }
+  if (npz.contains("betas")) {
+    const NpyArray b = npz.read("betas");
+    b.expectFinite();
+    const std::vector<double> v = b.toDoubles();
+    if (v.size() != 10) throw FormatError(path.string(), "betas must hold 10 numbers");
+    std::copy_n(v.begin(), 10, m.betas.begin());
+  }
+  m.framerate = 100.0;
+  if (npz.contains("mocap_framerate")) {
+    const NpyArray r = npz.read("mocap_framerate");
+    r.expectFinite();
+    if (r.count() != 1 || !(r.valueAt(0) > 0))
+      throw FormatError(path.string(), "mocap_framerate must be one positive number");
+    m.framerate = r.valueAt(0);
+  }
+  return m;
 }
 
 }  // namespace s4d::mocap
