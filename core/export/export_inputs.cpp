@@ -32,33 +32,7 @@ void readCalibration(ExportInputs& in) {
     in.camera = in.labels.rgbInfo->camera;
     in.lidarToCamera = in.labels.rgbInfo->lidarToCamera;
   }
-  if (!in.project) return;
-  const std::string file = in.project->file().string();
-  if (const auto k = in.project->get(annotation_kinds::kIntrinsics, "camera")) {
-    const auto j = parseStored(*k, file, "calib.intrinsics");
-    CameraIntrinsics c = in.camera.value_or(CameraIntrinsics{});
-    c.fx = number(j, "fx", file, "calib.intrinsics");
-    c.fy = number(j, "fy", file, "calib.intrinsics");
-    c.cx = number(j, "cx", file, "calib.intrinsics");
-    c.cy = number(j, "cy", file, "calib.intrinsics");
-    if (j.contains("width")) c.width = int(number(j, "width", file, "calib.intrinsics"));
-    if (j.contains("height")) c.height = int(number(j, "height", file, "calib.intrinsics"));
-    if (j.contains("dist")) {
-      const auto& d = j["dist"];
-      if (!d.is_array() || d.size() != 5) {
-        throw FormatError(file, "calib.intrinsics: dist must hold 5 numbers");
-      }
-      for (int i = 0; i < 5; ++i) c.dist[i] = d[i].get<double>();
-    }
-    in.camera = c;
-  }
-  if (const auto e = in.project->get(annotation_kinds::kExtrinsics, "lidar2cam")) {
-    const auto j = parseStored(*e, file, "calib.extrinsics");
-    if (!j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 16) {
-      throw FormatError(file, "calib.extrinsics: matrix must hold 16 numbers");
-    }
-    for (int i = 0; i < 16; ++i) in.lidarToCamera(i / 4, i % 4) = j["matrix"][i].get<double>();
-  }
+  if (in.project) applyProjectCalibration(*in.project, in.camera, in.lidarToCamera);
 }
 
 void readTracks(ExportInputs& in) {
@@ -114,6 +88,36 @@ std::size_t nearestSorted(std::size_t n, double t, TimeAt timeAt) {
 }
 
 }  // namespace
+
+void applyProjectCalibration(ProjectStore& project, std::optional<CameraIntrinsics>& camera,
+                             Eigen::Matrix4d& lidarToCamera) {
+  const std::string file = project.file().string();
+  if (const auto k = project.get(annotation_kinds::kIntrinsics, "camera")) {
+    const auto j = parseStored(*k, file, "calib.intrinsics");
+    CameraIntrinsics c = camera.value_or(CameraIntrinsics{});
+    c.fx = number(j, "fx", file, "calib.intrinsics");
+    c.fy = number(j, "fy", file, "calib.intrinsics");
+    c.cx = number(j, "cx", file, "calib.intrinsics");
+    c.cy = number(j, "cy", file, "calib.intrinsics");
+    if (j.contains("width")) c.width = int(number(j, "width", file, "calib.intrinsics"));
+    if (j.contains("height")) c.height = int(number(j, "height", file, "calib.intrinsics"));
+    if (j.contains("dist")) {
+      const auto& d = j["dist"];
+      if (!d.is_array() || d.size() != 5) {
+        throw FormatError(file, "calib.intrinsics: dist must hold 5 numbers");
+      }
+      for (int i = 0; i < 5; ++i) c.dist[i] = d[i].get<double>();
+    }
+    camera = c;
+  }
+  if (const auto e = project.get(annotation_kinds::kExtrinsics, "lidar2cam")) {
+    const auto j = parseStored(*e, file, "calib.extrinsics");
+    if (!j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 16) {
+      throw FormatError(file, "calib.extrinsics: matrix must hold 16 numbers");
+    }
+    for (int i = 0; i < 16; ++i) lidarToCamera(i / 4, i % 4) = j["matrix"][i].get<double>();
+  }
+}
 
 ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
                               const ExportInputOptions& options) {

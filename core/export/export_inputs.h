@@ -46,6 +46,12 @@ struct ExportInputOptions {
 ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
                               const ExportInputOptions& options = {});
 
+// The project's calib.intrinsics (key "camera") and calib.extrinsics (key "lidar2cam") laid
+// over `camera` / `lidarToCamera`; what the project lacks stays as it is. Throws FormatError
+// naming the project file for a malformed entry. The GUI's overlays use it too.
+void applyProjectCalibration(ProjectStore& project, std::optional<CameraIntrinsics>& camera,
+                             Eigen::Matrix4d& lidarToCamera);
+
 // world -> camera of the LiDAR pose nearest in time to `lidarTime` (FORMATS.md: cam_pose =
 // lidar2cam * world2lidar). Uses the labels' first_person lidar_traj, else the sequence's
 // trajectory; nullopt when neither has poses.
