@@ -54,8 +54,10 @@ FrameOverlay buildFrameOverlay(const OverlayInputs& in, const OverlayRequest& r)
 
   const bool wants3d = r.layers.lidarPoints || r.layers.mesh || r.layers.performerPoints;
   const TimedPose* pose = at(in.lidarTrajectory, r.lidarFrame);
-  if (!wants3d || !in.camera || !pose) return out;
-  const OverlayCamera camera(*in.camera, worldToCamera(*pose, in.lidarToCamera));
+  const auto& intrinsics = r.camera ? r.camera : in.camera;
+  if (!wants3d || !intrinsics || !pose) return out;
+  const OverlayCamera camera(*intrinsics,
+                             worldToCamera(*pose, r.lidarToCamera.value_or(in.lidarToCamera)));
   if (r.layers.lidarPoints && r.lidarCloud)
     out.lidarPoints = projectPoints(camera, r.lidarCloud->xyz);
   if (r.layers.performerPoints)

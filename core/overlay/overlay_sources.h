@@ -65,6 +65,10 @@ struct OverlayRequest {
   const PointCloud* lidarCloud = nullptr;  // that frame's points, when the LiDAR layer is on
   OverlayLayers layers;
   double minKeypointConfidence = 0.2;
+  // The project's calibration (calib.intrinsics / calib.extrinsics), replacing the inputs'
+  // camera and lidar2cam where set.
+  std::optional<CameraIntrinsics> camera;
+  std::optional<Eigen::Matrix4d> lidarToCamera;
 };
 
 FrameOverlay buildFrameOverlay(const OverlayInputs& inputs, const OverlayRequest& request);
