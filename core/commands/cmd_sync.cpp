@@ -1,8 +1,13 @@
 // `--headless sync SEQ [--auto] [--lidar-peaks T,...] [--video-peaks T,...] [--model NPZ]
-// [--json]`: jump peaks per stream and the clock models mapping video and IMU time onto the
-// LiDAR clock (t_lidar = (1 + drift) * t_stream + offset, as ground_truth/sync.json).
+// [--project FILE | --apply] [--json]`: jump peaks per stream and the clock models mapping
+// video and IMU time onto the LiDAR clock (t_lidar = (1 + drift) * t_stream + offset, as
+// ground_truth/sync.json). With a project, the manual peaks stored there are used, and the
+// peaks and clocks of the run are stored as one undo step.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -12,7 +17,10 @@
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
+#include "core/project/project_store.h"
+#include "core/project/undo_stack.h"
 #include "core/sync/sequence_sync.h"
+#include "core/sync/sync_session.h"
 
 namespace s4d::cli {
 namespace {
@@ -81,27 +89,106 @@ void printStream(std::ostream& out, const sync::StreamSync& s, bool fitted) {
   for (const auto& n : s.fit->notes) out << "  note: " << n << "\n";
 }
 
+// The annotator's peaks of a stream from the project when any of them is manual.
+void takeManualPeaks(const sync::SyncSession& session, sync::PeakStream stream,
+                     std::vector<double>& given) {
+  if (!given.empty() || !session.hasManualPeaks(stream)) return;
+  for (const sync::SyncPeak& p : session.peaksOf(stream)) given.push_back(p.time);
+}
+
+struct Stored {
+  std::size_t peaks = 0;
+  bool clocks = false;
+};
+
+// The run's peaks (given ones as manual, detected ones as auto, each replacing what its
+// stream held of that source) and its clocks, as one undo step.
+Stored storeRun(sync::SyncSession& session, const sync::SequenceSync& s,
+                const sync::SequenceSyncOptions& used, const sync::SequenceSyncOptions& cli,
+                bool videoFitted, bool imuFitted) {
+  using sync::PeakStream;
+  Stored stored;
+  session.beginMacro("Headless sync");
+  std::vector<sync::SyncPeak> detected;
+  std::vector<PeakStream> detectedStreams;
+  auto take = [&](PeakStream stream, const std::vector<double>& cliPeaks,
+                  const std::vector<double>& usedPeaks, bool accepted) {
+    if (!cliPeaks.empty()) {
+      for (const sync::SyncPeak& p : session.peaksOf(stream)) session.deletePeak(p.key);
+      for (const double t : cliPeaks) session.addPeak(stream, t, "manual");
+      stored.peaks += cliPeaks.size();
+    } else if (usedPeaks.empty() && accepted) {
+      detectedStreams.push_back(stream);
+    }
+  };
+  take(PeakStream::Lidar, cli.lidarPeaks, used.lidarPeaks, videoFitted || imuFitted);
+  take(PeakStream::Rgb, cli.videoPeaks, used.videoPeaks, videoFitted);
+  take(PeakStream::Mocap, cli.imuPeaks, used.imuPeaks, imuFitted);
+  for (const sync::SyncPeak& p : sync::SyncSession::suggestionsOf(s))
+    if (std::find(detectedStreams.begin(), detectedStreams.end(), p.stream) !=
+        detectedStreams.end())
+      detected.push_back(p);
+  session.setSuggestions(std::move(detected));
+  if (!detectedStreams.empty()) stored.peaks += session.acceptSuggestions(detectedStreams);
+  sync::SessionFit fit;
+  if (videoFitted) fit.rgb.fit = s.video.fit;
+  if (imuFitted) fit.mocap.fit = s.imu.fit;
+  if (fit.rgb.fit || fit.mocap.fit) {
+    session.storeClocks(fit);
+    stored.clocks = true;
+  }
+  session.endMacro();
+  return stored;
+}
+
 int runSync(CommandContext& ctx) {
   ArgParser args;
-  args.flag("auto").flag("json").option("lidar-peaks").option("video-peaks").option("model");
+  args.flag("auto").flag("json").flag("apply");
+  args.option("lidar-peaks").option("video-peaks").option("model").option("project");
   args.parse(ctx.args, 1, 1);
-  sync::SequenceSyncOptions o;
-  if (args.has("lidar-peaks")) o.lidarPeaks = parseTimes("lidar-peaks", args.get("lidar-peaks"));
-  if (args.has("video-peaks")) o.videoPeaks = parseTimes("video-peaks", args.get("video-peaks"));
-  o.modelNpz = args.get("model");
+  const std::filesystem::path sequence = args.positional()[0];
+  sync::SequenceSyncOptions cli;
+  if (args.has("lidar-peaks")) cli.lidarPeaks = parseTimes("lidar-peaks", args.get("lidar-peaks"));
+  if (args.has("video-peaks")) cli.videoPeaks = parseTimes("video-peaks", args.get("video-peaks"));
+  cli.modelNpz = args.get("model");
+  if (args.has("project") && args.has("apply"))
+    throw UsageError("--project and --apply are exclusive (--apply uses <seq>/<seq>.s4dproj)");
+  std::unique_ptr<ProjectStore> store;
+  std::unique_ptr<UndoStack> undo;
+  std::unique_ptr<sync::SyncSession> session;
+  if (args.has("project") || args.has("apply")) {
+    store = std::make_unique<ProjectStore>(args.has("project")
+                                               ? std::filesystem::path(args.get("project"))
+                                               : ProjectStore::defaultPath(sequence));
+    undo = std::make_unique<UndoStack>(*store);
+    session = std::make_unique<sync::SyncSession>(
+        *store, [&undo](std::unique_ptr<Command> c) { undo->push(std::move(c)); });
+  }
+  sync::SequenceSyncOptions o = cli;
+  if (session) {
+    takeManualPeaks(*session, sync::PeakStream::Lidar, o.lidarPeaks);
+    takeManualPeaks(*session, sync::PeakStream::Rgb, o.videoPeaks);
+    takeManualPeaks(*session, sync::PeakStream::Mocap, o.imuPeaks);
+  }
   const bool autoAccept = args.has("auto");
-  const sync::SequenceSync s = sync::synchronizeSequence(args.positional()[0], o);
+  const sync::SequenceSync s = sync::synchronizeSequence(sequence, o);
   // Without --auto only the annotator's peaks (and the IMU jumps, found by the public rule)
   // make clock models; suggestions are listed for confirmation.
   const bool lidarOk = autoAccept || !o.lidarPeaks.empty();
   const bool videoFitted = lidarOk && (autoAccept || !o.videoPeaks.empty());
   const bool imuFitted = lidarOk;
+  Stored stored;
+  if (session) stored = storeRun(*session, s, o, cli, videoFitted, imuFitted);
   if (args.has("json")) {
     nlohmann::json j;
     j["convention"] = "t_lidar = (1 + drift) * t_stream + offset (LiDAR clock of the PCD names)";
     j["lidar"] = {{"peaks", s.lidarPeaks}, {"peak_scores", s.lidarScores}};
     j["video"] = streamJson(s.video, videoFitted);
     j["imu"] = streamJson(s.imu, imuFitted);
+    if (store)
+      j["project"] = {{"file", store->file().string()},
+                      {"stored_peaks", stored.peaks},
+                      {"stored_clocks", stored.clocks}};
     ctx.out << j.dump(2) << "\n";
   } else {
     char buf[64];
@@ -113,6 +200,9 @@ int runSync(CommandContext& ctx) {
     ctx.out << "\n";
     printStream(ctx.out, s.video, videoFitted);
     printStream(ctx.out, s.imu, imuFitted);
+    if (store)
+      ctx.out << "project " << store->file().string() << ": stored " << stored.peaks << " peaks"
+              << (stored.clocks ? " and the clock models" : "") << " (one undo step)\n";
   }
   if ((videoFitted && !s.video.fit) || (imuFitted && !s.imu.fit)) {
     ctx.err << "sync: a stream could not be matched to the LiDAR peaks (see its message)\n";
@@ -124,10 +214,13 @@ int runSync(CommandContext& ctx) {
 }  // namespace
 
 void registerSyncCommand() {
-  registerCommand({"sync", "jump peaks per stream and clock models onto the LiDAR clock",
-                   "sync SEQ [--auto] [--lidar-peaks T,...] [--video-peaks T,...] [--model NPZ] "
-                   "[--json]\n  --auto: accept the suggested LiDAR and video peaks",
-                   &runSync});
+  registerCommand(
+      {"sync", "jump peaks per stream and clock models onto the LiDAR clock",
+       "sync SEQ [--auto] [--lidar-peaks T,...] [--video-peaks T,...] [--model NPZ] "
+       "[--project FILE | --apply] [--json]\n  --auto: accept the suggested LiDAR and video peaks\n"
+       "  --project FILE: use the manual peaks stored there; store the peaks and clocks "
+       "(one undo step)\n  --apply: the same with <seq>/<seq>.s4dproj",
+       &runSync});
 }
 
 }  // namespace s4d::cli

@@ -119,7 +119,14 @@ void retimeVideoPeaks(StreamSync& video, const Waveform& imuWave, const Waveform
 
 }  // namespace
 
-SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions& o) {
+SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions& o,
+                                 JobContext* job) {
+  auto stage = [job](double fraction, const char* what) {
+    if (!job) return;
+    job->throwIfCancelled();
+    job->reportProgress(fraction, what);
+  };
+  stage(0.0, "reading the labels");
   const fs::path labelsPath = findEnding(dir, "_labels.pkl");
   if (labelsPath.empty())
     throw InvalidArgument("sync: " + dir.string() + " holds no <seq>_labels.pkl");
@@ -128,6 +135,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   out.video.stream = "video";
   out.imu.stream = "imu";
 
+  stage(0.2, "LiDAR jump suggestions");
   // LiDAR: the master clock.
   Waveform lidarWave;
   if (!o.lidarPeaks.empty()) {
@@ -160,6 +168,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     throw InvalidArgument("sync: no jump found in the LiDAR stream of " + dir.string() +
                           ": give the peak times (--lidar-peaks)");
 
+  stage(0.35, "IMU jumps (forward kinematics)");
   // IMU: jumps in the mocap motion at its native rate.
   Waveform imuWave;
   std::map<std::size_t, JumpTiming> jumps;  // by LiDAR peak index, once re-timed
@@ -185,6 +194,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       retimeLidarPeaks(out, imuWave, lidarWave, opt, jumps);
   }
 
+  stage(0.7, "video jump suggestions");
   // Video: the performer's box from the tracked detections.
   if (!o.videoPeaks.empty()) {
     out.video.peaks = o.videoPeaks;
@@ -234,6 +244,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
       }
     }
   }
+  stage(1.0, "done");
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/job.h"
 #include "core/sync/clock_model.h"
 #include "core/sync/jump_peaks.h"
 #include "core/sync/peak_matching.h"
@@ -52,7 +53,10 @@ struct SequenceSync {
 // Throws FormatError for unreadable files and InvalidArgument when the folder has no
 // labels pickle or no LiDAR peaks at all. A stream without matched peaks gets no fit and
 // a message (never an identity model).
+// `job` (may be null) gets the progress per stage and is checked for cancellation between
+// them (Cancelled is thrown).
 SequenceSync synchronizeSequence(const std::filesystem::path& sequenceDir,
-                                 const SequenceSyncOptions& options = {});
+                                 const SequenceSyncOptions& options = {},
+                                 JobContext* job = nullptr);
 
 }  // namespace s4d::sync

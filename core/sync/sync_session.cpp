@@ -218,6 +218,12 @@ std::string SyncSession::confirmSuggestion(std::size_t index) {
   return key;
 }
 
+void SyncSession::dropSuggestion(std::size_t index) {
+  if (index >= suggestions_.size())
+    throw InvalidArgument("sync: no suggestion " + std::to_string(index));
+  suggestions_.erase(suggestions_.begin() + static_cast<std::ptrdiff_t>(index));
+}
+
 std::size_t SyncSession::acceptSuggestions(const std::vector<PeakStream>& streams) {
   auto wanted = [&](PeakStream s) {
     return std::find(streams.begin(), streams.end(), s) != streams.end();

@@ -53,7 +53,8 @@ struct StreamFit {
 };
 
 struct SessionFit {
-  StreamFit rgb{PeakStream::Rgb}, mocap{PeakStream::Mocap};
+  SessionFit() { mocap.stream = PeakStream::Mocap; }
+  StreamFit rgb, mocap;
   // The residual of a stored peak in either fit; nullopt when it was not matched.
   std::optional<double> residualOf(const std::string& key) const;
 };
@@ -83,6 +84,8 @@ class SyncSession {
   // Suggestions of a SequenceSync result: its LiDAR, video and IMU peaks.
   static std::vector<SyncPeak> suggestionsOf(const SequenceSync& result);
   const std::vector<SyncPeak>& suggestions() const { return suggestions_; }
+  // Forgets one suggestion (nothing is stored). Throws InvalidArgument for a bad index.
+  void dropSuggestion(std::size_t index);
 
   // Each of these pushes one undo step (and reloads). Throws InvalidArgument for an unknown
   // key or index, or a time that is not finite.
