@@ -265,6 +265,19 @@ void TimelineWidget::mousePressEvent(QMouseEvent* e) {
       return;
     }
   }
+  if (lane >= 0 && e->position().x() >= kLabelWidth) {
+    const auto& l = lanes_[static_cast<std::size_t>(lane)];
+    const double t = timeAtX(e->position().x());
+    // Span rows as paintEvent lays them out: 5 px bars from 4 px below the lane's top.
+    const int row = l.rows <= 1 ? 0 : static_cast<int>((e->position().y() - laneTop(lane) - 4) / 5);
+    for (std::size_t i = 0; i < l.spans.size(); ++i) {
+      const auto& s = l.spans[i];
+      if ((l.rows <= 1 || s.row == row) && t >= s.begin && t <= s.end) {
+        emit spanClicked(lane, static_cast<int>(i));
+        break;
+      }
+    }
+  }
   if (e->position().x() >= kLabelWidth) {
     scrubbing_ = true;
     emit scrubbed(std::clamp(timeAtX(e->position().x()), extentBegin_, extentEnd_));

@@ -53,6 +53,8 @@ class TimelineWidget : public QWidget {
   void selectedLaneChanged(int lane);
   // An instant of a draggable lane was dragged to a new time (persisting it is the owner's job).
   void instantDragged(const QString& laneId, int index, double newTime);
+  // A click landed on span `span` of lane `lane` (e.g. a track's bar: select that track).
+  void spanClicked(int lane, int span);
   void visibleRangeChanged(double begin, double end);
 
  protected:
