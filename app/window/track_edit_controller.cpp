@@ -26,6 +26,7 @@
 #include "core/track/tracker.h"
 #include "widgets/panels/track_panel.h"
 #include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
 #include "widgets/video/video_pane.h"
 
 namespace s4d::app {
@@ -121,6 +122,16 @@ TrackEditController::TrackEditController(MainWindow* window) : QObject(window), 
   });
   connect(window->videoPane(), &ui::VideoPane::pixelPicked, this,
           &TrackEditController::pickAtPixel);
+  // A click on a bar of the timeline's tracks lane picks that track (bars are labelled #id).
+  connect(window->timeline(), &ui::TimelineWidget::spanClicked, this, [this](int lane, int span) {
+    const auto& lanes = window_->timeline()->lanes();
+    if (lane < 0 || lane >= static_cast<int>(lanes.size())) return;
+    const auto& l = lanes[static_cast<std::size_t>(lane)];
+    if (l.id != "tracks" || span < 0 || span >= static_cast<int>(l.spans.size())) return;
+    bool ok = false;
+    const int id = l.spans[static_cast<std::size_t>(span)].label.mid(1).toInt(&ok);
+    if (ok) pickTrack(id);
+  });
   connect(window, &MainWindow::sequenceOpened, this, &TrackEditController::onSequenceOpened);
   connect(window->reviewPanes(), &ReviewPanesController::extrasLoaded, this,
           &TrackEditController::refresh);

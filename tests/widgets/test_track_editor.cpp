@@ -159,6 +159,17 @@ class TrackEditorTest : public QObject {
       highlighted |= s.highlighted && s.label == QString("#%1").arg(T);
     QVERIFY(highlighted);
 
+    // A click on a bar of the timeline's tracks lane picks that track.
+    tracks_->pickTrack(N);
+    const int li = w_->timeline()->laneIndex("tracks");
+    const auto& bars = w_->timeline()->lanes()[std::size_t(li)].spans;
+    int bar = -1;
+    for (std::size_t i = 0; i < bars.size(); ++i)
+      if (bars[i].label == QString("#%1").arg(T)) bar = static_cast<int>(i);
+    QVERIFY(bar >= 0);
+    emit w_->timeline()->spanClicked(li, bar);
+    QCOMPARE(tracks_->selectedTrack(), T);
+
     // A refused edit says why and changes nothing.
     const std::size_t count = w_->project()->undoStack().count();
     tracks_->pickTrack(T);
