@@ -10,6 +10,9 @@ namespace s4d::annotation_kinds {
 // "auto"|"manual"}
 inline constexpr const char* kSyncPeak = "sync.peak";
 // key = stream: {"offset": s, "scale": 1.0, "reference": "lidar"}  t_ref = scale*t + offset
+// (the sync session, core/sync/sync_session.h, writes keys rgb | mocap and adds "drift",
+// "rms", "pairs" and "segments": [{"stream_start": s or null, "offset", "scale"}], the
+// piecewise model after a frame drop; the top-level offset/scale are its first segment's)
 inline constexpr const char* kClockModel = "sync.clock";
 // key "camera": {"fx","fy","cx","cy","width","height","dist": [k1,k2,p1,p2,k3]}
 inline constexpr const char* kIntrinsics = "calib.intrinsics";
