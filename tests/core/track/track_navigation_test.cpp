@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/base/error.h"
+#include "core/track/performer_coverage.h"
 #include "core/track/track_navigation.h"
 
 namespace s4d::track {
@@ -49,6 +51,44 @@ TEST(TrackNavigation, PerformerGapsSkipMarkedFrames) {
   EXPECT_EQ(gaps[0].lastFrame, 5);
   EXPECT_EQ(gaps[1].firstFrame, 9);
   EXPECT_EQ(gaps[1].lastFrame, 9);
+}
+
+}  // namespace
+}  // namespace s4d::track
+
+namespace s4d::track {
+namespace {
+
+TEST(PerformerCoverage, FlagsFramesWhosePointsFallOutsideThePerformersBox) {
+  ProjectTracks t;
+  Detection d;
+  d.trackId = 3;
+  d.box = {100, 100, 200, 300};
+  for (int f : {0, 1, 2}) {
+    d.frame = f;
+    t.boxes.push_back(d);
+  }
+  auto cloud = [](double x, double y, int n) {
+    CoverageFrame c;
+    for (int i = 0; i < n; ++i) c.pixels.push_back({x + i % 5, y + i / 5});
+    return c;
+  };
+  std::vector<CoverageFrame> frames = {cloud(150, 200, 20), cloud(400, 200, 20), cloud(150, 200, 5),
+                                       cloud(150, 200, 20), cloud(150, 200, 20)};
+  for (int i = 0; i < 5; ++i) frames[std::size_t(i)].videoFrame = i;
+  EXPECT_TRUE(uncoveredPerformerFrames(frames, t).empty());  // no performer mark yet
+  t.performer = 3;
+  t.states[{3, 4}] = TrackFrameState::kOccluded;
+  const auto bad = uncoveredPerformerFrames(frames, t);
+  // Frame 1: points beside the box; frame 2: too few points; frame 3: no box; 4: marked.
+  ASSERT_EQ(bad.size(), 2u);
+  EXPECT_EQ(bad[0].videoFrame, 1);
+  EXPECT_DOUBLE_EQ(bad[0].insideShare, 0.0);
+  EXPECT_EQ(bad[0].points, 20);
+  EXPECT_EQ(bad[1].videoFrame, 3);
+  CoverageOptions o;
+  o.minInsideShare = 2;
+  EXPECT_THROW(uncoveredPerformerFrames(frames, t, o), InvalidArgument);
 }
 
 }  // namespace
