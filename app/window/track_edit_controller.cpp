@@ -17,8 +17,10 @@
 #include "core/base/error.h"
 #include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
+#include "core/overlay/overlay_projection.h"
 #include "core/overlay/overlay_sources.h"
 #include "core/sequence/sequence.h"
+#include "core/track/performer_coverage.h"
 #include "core/track/track_commands.h"
 #include "core/track/track_navigation.h"
 #include "core/track/track_review.h"
@@ -49,6 +51,28 @@ std::vector<Detection> readSequenceDetections(const SequenceLayout& layout) {
   if (!layout.detectionsMot.empty()) return readMot(layout.detectionsMot);
   throw FormatError(layout.root.string(),
                     "no detections (<seq>_detections_coco.json or <seq>_tracks_mot.txt)");
+}
+
+// The performer's LiDAR points of every LiDAR frame projected into the video frame shown at
+// that time, for the coverage check (a few hundred points per frame: milliseconds).
+std::vector<track::CoverageFrame> projectPerformerPoints(const overlay::OverlayInputs& in,
+                                                         const std::vector<int>& videoFrameOf) {
+  std::vector<track::CoverageFrame> frames;
+  if (!in.camera) return frames;
+  const std::size_t n =
+      std::min({in.performerPoints.size(), in.lidarTrajectory.size(), videoFrameOf.size()});
+  frames.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    frames[i].videoFrame = videoFrameOf[i];
+    if (in.performerPoints[i].empty() || videoFrameOf[i] < 0) continue;
+    const overlay::OverlayCamera camera(
+        *in.camera, overlay::worldToCamera(in.lidarTrajectory[i], in.lidarToCamera));
+    for (const Eigen::Vector3f& p : in.performerPoints[i]) {
+      const auto pixel = camera.project(p.cast<double>());
+      if (pixel && camera.insideImage(*pixel)) frames[i].pixels.push_back({pixel->x(), pixel->y()});
+    }
+  }
+  return frames;
 }
 
 }  // namespace
@@ -133,8 +157,10 @@ TrackEditController::TrackEditController(MainWindow* window) : QObject(window), 
     if (ok) pickTrack(id);
   });
   connect(window, &MainWindow::sequenceOpened, this, &TrackEditController::onSequenceOpened);
-  connect(window->reviewPanes(), &ReviewPanesController::extrasLoaded, this,
-          &TrackEditController::refresh);
+  connect(window->reviewPanes(), &ReviewPanesController::extrasLoaded, this, [this] {
+    coverage_.clear();  // the performer's points may have changed
+    refresh();
+  });
   connect(window->reviewPanes(), &ReviewPanesController::overlayShown, this,
           &TrackEditController::patchOverlay);
   a->loadUserShortcuts();
@@ -145,6 +171,7 @@ TrackEditController::~TrackEditController() = default;
 void TrackEditController::onSequenceOpened() {
   firstPick_ = secondPick_ = -1;
   videoFrameOfLidar_.clear();
+  coverage_.clear();
   disconnect(projectConnection_);
   // Connected after the review panes' own refresh, so the project's tracks win the lanes.
   if (ProjectSession* p = window_->project())
@@ -225,6 +252,20 @@ void TrackEditController::refresh() {
   std::vector<ui::CheckRow> checks;
   for (const track::TrackReviewItem& item : track::reviewTracks(tracks_.boxes)) {
     checks.push_back({item.frame, item.trackId, QString::fromStdString(item.message)});
+  }
+  const SequenceExtras* extras = window_->reviewPanes()->extras();
+  if (coverage_.empty() && extras && extras->overlay && !videoFrameOfLidar_.empty())
+    coverage_ = projectPerformerPoints(*extras->overlay, videoFrameOfLidar_);
+  const auto uncovered = track::uncoveredPerformerFrames(coverage_, tracks_);
+  for (std::size_t i = 0; i < uncovered.size();) {
+    std::size_t j = i;  // consecutive LiDAR frames are one item
+    while (j + 1 < uncovered.size() && uncovered[j + 1].index == uncovered[j].index + 1) ++j;
+    checks.push_back({uncovered[i].videoFrame, *tracks_.performer,
+                      tr("the LiDAR sees the performer but the performer's box misses the "
+                         "points on video frames %1-%2")
+                          .arg(uncovered[i].videoFrame)
+                          .arg(uncovered[j].videoFrame)});
+    i = j + 1;
   }
   for (const track::PerformerGap& g : track::performerGaps(tracks_)) {
     checks.push_back({g.firstFrame, *tracks_.performer,

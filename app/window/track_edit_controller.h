@@ -10,6 +10,10 @@
 // pair it accepts the highlighted suggestion), reassign (Shift+R) gives the first pick the
 // second's ID from the playhead on. Frames are the video frame shown at the playhead; ranges
 // are the timeline's loop (I / O).
+//
+// Checks (dock and the timeline's review lane): an ID twice on a frame, position jumps, the
+// performer's frames without a box (not marked outside / occluded), and frames where the
+// LiDAR sees the performer but the performer's box misses the projected points.
 
 #include <QObject>
 #include <QString>
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "core/track/join_hints.h"
+#include "core/track/performer_coverage.h"
 #include "core/track/project_tracks.h"
 
 namespace s4d::ui {
@@ -83,6 +88,7 @@ class TrackEditController : public QObject {
   std::vector<track::JoinHint> hints_;
   std::vector<int> videoFrameOfLidar_;               // per LiDAR frame: the video frame at its time
   std::vector<std::pair<int, QString>> checkItems_;  // video frame, problem
+  std::vector<track::CoverageFrame> coverage_;       // per LiDAR frame, once per sequence
   int firstPick_ = -1, secondPick_ = -1;
   int importJob_ = 0;
   bool patching_ = false;
