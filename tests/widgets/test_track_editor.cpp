@@ -15,6 +15,7 @@
 #include "app/window/track_edit_controller.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
+#include "core/project/undo_stack.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
 #include "core/track/project_tracks.h"
