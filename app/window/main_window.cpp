@@ -22,6 +22,7 @@
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
+#include "app/window/track_edit_controller.h"
 #include "core/base/version.h"
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
@@ -56,6 +57,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   reviewPanes_ = new ReviewPanesController(this, actions_, jobs_, sequenceView_,
                                            StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
+  new TrackEditController(this);  // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
   statusBar()->addPermanentWidget(frameLabel_);
