@@ -27,7 +27,7 @@ const char* kUsage =
     "  Streams SEQ/lidar_data/lidar_frames_rot with lidar_trajectory.txt (one pose per frame)\n"
     "  into a sparse voxel map (--voxel, default 0.05 m). Rays from the sensor to every\n"
     "  --ray-stride-th return (default 2) carve the voxels they pass: a voxel is kept when it\n"
-    "  was hit in >= 2 frames and passed through in no more frames than it was hit, so the\n"
+    "  was hit in >= 2 frames and passed through in at most half as many frames, so the\n"
     "  performer and passers-by vanish (--no-carve: plain voxel filter). Writes binary PCD\n"
     "  (default SEQ/lidar_data/<seq>_map.pcd). --mesh also fuses the static returns into a\n"
     "  TSDF (--mesh-voxel, default 0.05 m) and writes its marching-tetrahedra surface as\n"
@@ -80,7 +80,8 @@ int runMap(CommandContext& ctx) {
   mapping::SceneMeshStats meshStats;
   if (withMesh) {
     SubJobContext meshJob(ctx.job, 0.6, 1.0);
-    const TriangleMesh mesh = mapping::buildSceneMesh(input, *builder, meshOptions, meshJob, &meshStats);
+    const TriangleMesh mesh =
+        mapping::buildSceneMesh(input, *builder, meshOptions, meshJob, &meshStats);
     mapping::writeMeshPly(meshOut, mesh);
   }
   const double seconds =
@@ -124,8 +125,8 @@ int runMap(CommandContext& ctx) {
 }  // namespace
 
 void registerMapCommand() {
-  registerCommand({"map", "build the static scene map (free-space carving) and its mesh", kUsage,
-                   &runMap});
+  registerCommand(
+      {"map", "build the static scene map (free-space carving) and its mesh", kUsage, &runMap});
 }
 
 }  // namespace s4d::cli

@@ -84,8 +84,8 @@ int runRegister(CommandContext& ctx) {
 }  // namespace
 
 void registerRegisterCommand() {
-  registerCommand({"register", "register two point clouds (GICP, NDT or ICP)", kUsage,
-                   &runRegister});
+  registerCommand(
+      {"register", "register two point clouds (GICP, NDT or ICP)", kUsage, &runRegister});
 }
 
 }  // namespace s4d::cli

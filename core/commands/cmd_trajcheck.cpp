@@ -86,13 +86,13 @@ int runTrajcheck(CommandContext& ctx) {
     ctx.out << j.dump(2) << "\n";
     return kExitOk;
   }
-  ctx.out << result.frames.size() << " frames checked, " << result.flaggedCount()
-          << " flagged\n";
+  ctx.out << result.frames.size() << " frames checked, " << result.flaggedCount() << " flagged\n";
   for (const auto& f : result.frames)
     if (f.flagged)
       ctx.out << "frame " << f.frame << " (t=" << std::fixed << std::setprecision(3) << f.time
               << "): " << f.problem << "\n";
-  if (args.has("project")) ctx.out << written << " review items written to " << args.get("project") << "\n";
+  if (args.has("project"))
+    ctx.out << written << " review items written to " << args.get("project") << "\n";
   return kExitOk;
 }
 

@@ -50,9 +50,12 @@ RegistrationMethod parseRegistrationMethod(const std::string& name) {
 
 const char* registrationMethodName(RegistrationMethod method) {
   switch (method) {
-    case RegistrationMethod::Gicp: return "gicp";
-    case RegistrationMethod::Ndt: return "ndt";
-    case RegistrationMethod::Icp: return "icp";
+    case RegistrationMethod::Gicp:
+      return "gicp";
+    case RegistrationMethod::Ndt:
+      return "ndt";
+    case RegistrationMethod::Icp:
+      return "icp";
   }
   return "?";
 }
@@ -98,7 +101,8 @@ ScanRegistrar::ScanRegistrar(const RegistrationOptions& options) : impl_(new Imp
   impl_->options = options;
   switch (options.method) {
     case RegistrationMethod::Gicp: {
-      auto g = std::make_unique<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
+      auto g =
+          std::make_unique<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
       g->setMaxCorrespondenceDistance(options.maxCorrespondenceDistance);
       impl_->reg = std::move(g);
       break;
@@ -177,7 +181,8 @@ RegistrationResult ScanRegistrar::align(const PointCloud& sourceIn, const Eigen:
 }
 
 RegistrationResult registerClouds(const PointCloud& source, const PointCloud& target,
-                                  const RegistrationOptions& options, const Eigen::Matrix4d& guess) {
+                                  const RegistrationOptions& options,
+                                  const Eigen::Matrix4d& guess) {
   ScanRegistrar registrar(options);
   registrar.setTarget(target);
   return registrar.align(source, guess);
@@ -185,7 +190,8 @@ RegistrationResult registerClouds(const PointCloud& source, const PointCloud& ta
 
 PointCloud readCloudFile(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".pcd") return readPcd(path).cloud;
   if (ext == ".ply") return readPlyCloud(path);
   throw FormatError(path.string(), "not a point cloud file (expected .pcd or .ply)");

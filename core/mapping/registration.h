@@ -22,7 +22,7 @@ const char* registrationMethodName(RegistrationMethod method);
 
 struct RegistrationOptions {
   RegistrationMethod method = RegistrationMethod::Gicp;
-  double voxelSize = 0.25;                // downsampling of both clouds; 0 = none
+  double voxelSize = 0.25;  // downsampling of both clouds; 0 = none
   int maxIterations = 64;
   double maxCorrespondenceDistance = 1.0;  // metres (GICP, ICP)
   double ndtResolution = 1.0;              // metres: NDT cell size

@@ -15,7 +15,8 @@ void SceneMapOptions::check() const {
   if (!(voxelSize >= 0.005 && voxelSize <= 10)) bad("voxelSize", "must be in [0.005, 10] m");
   if (frameStride < 1) bad("frameStride", "must be >= 1");
   if (rayStride < 1) bad("rayStride", "must be >= 1");
-  if (!(carveEndMargin >= 0 && std::isfinite(carveEndMargin))) bad("carveEndMargin", "must be >= 0");
+  if (!(carveEndMargin >= 0 && std::isfinite(carveEndMargin)))
+    bad("carveEndMargin", "must be >= 0");
   if (!(minRange >= 0 && maxRange > minRange)) bad("minRange/maxRange", "need 0 <= min < max");
   if (minHitFrames < 1) bad("minHitFrames", "must be >= 1");
   if (!(maxPassRatio >= 0 && std::isfinite(maxPassRatio))) bad("maxPassRatio", "must be >= 0");

@@ -24,15 +24,15 @@
 namespace s4d::mapping {
 
 struct SceneMapOptions {
-  double voxelSize = 0.05;  // metres: edge of a map voxel (one map point per kept voxel)
-  bool carve = true;        // false: plain voxel-filtered accumulation
-  int frameStride = 1;      // use every k-th frame
-  int rayStride = 2;        // every k-th return of a frame casts a carving ray
-  double carveEndMargin = 0.15;  // metres short of the return where a ray stops carving
-  double minRange = 0.3;         // returns nearer than this to the sensor are ignored
-  double maxRange = 120.0;       // and farther than this
-  std::uint32_t minHitFrames = 2;  // a kept voxel was hit in at least this many frames
-  double maxPassRatio = 1.0;       // kept when passFrames <= maxPassRatio * hitFrames
+  double voxelSize = 0.05;             // metres: edge of a map voxel (one map point per kept voxel)
+  bool carve = true;                   // false: plain voxel-filtered accumulation
+  int frameStride = 1;                 // use every k-th frame
+  int rayStride = 2;                   // every k-th return of a frame casts a carving ray
+  double carveEndMargin = 0.2;         // metres short of the return where a ray stops carving
+  double minRange = 0.3;               // returns nearer than this to the sensor are ignored
+  double maxRange = 120.0;             // and farther than this
+  std::uint32_t minHitFrames = 2;      // a kept voxel was hit in at least this many frames
+  double maxPassRatio = 0.5;           // kept when passFrames <= maxPassRatio * hitFrames
   std::size_t maxVoxels = 60'000'000;  // memory cap (see SceneMapStats::bytesPerVoxel)
   // Throws InvalidArgument naming the first bad field.
   void check() const;
@@ -40,13 +40,13 @@ struct SceneMapOptions {
 
 struct SceneMapStats {
   std::size_t framesUsed = 0;
-  std::uint64_t returns = 0;      // points accumulated
-  std::uint64_t raysCast = 0;     // carving rays
-  std::size_t voxels = 0;         // occupied voxels before the keep rule
-  std::size_t carvedVoxels = 0;   // removed because pass-throughs dominate
-  std::size_t sparseVoxels = 0;   // removed because hit in fewer than minHitFrames frames
-  std::size_t mapPoints = 0;      // kept voxels = points of the map
-  std::size_t memoryBytes = 0;    // of the voxel table at its largest
+  std::uint64_t returns = 0;     // points accumulated
+  std::uint64_t raysCast = 0;    // carving rays
+  std::size_t voxels = 0;        // occupied voxels before the keep rule
+  std::size_t carvedVoxels = 0;  // removed because pass-throughs dominate
+  std::size_t sparseVoxels = 0;  // removed because hit in fewer than minHitFrames frames
+  std::size_t mapPoints = 0;     // kept voxels = points of the map
+  std::size_t memoryBytes = 0;   // of the voxel table at its largest
   double bytesPerVoxel = 0;
   double seconds = 0;
 };

@@ -38,12 +38,15 @@ TriangleMesh buildSceneMesh(const MapInput& input, const SceneMapBuilder& map,
     stats->memoryBytes = volume.memoryBytes();
     stats->vertices = mesh.vertices.size();
     stats->faces = mesh.faces.size();
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return mesh;
 }
 
-TriangleMesh readMeshPly(const std::filesystem::path& path) { return readPlyMesh(path); }
+TriangleMesh readMeshPly(const std::filesystem::path& path) {
+  return readPlyMesh(path);
+}
 
 void writeMeshPly(const std::filesystem::path& path, const TriangleMesh& mesh) {
   writePly(path, mesh, PlyEncoding::BinaryLittleEndian);

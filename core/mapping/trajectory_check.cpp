@@ -89,14 +89,16 @@ TrajectoryCheckResult checkTrajectory(const MapInput& input, const TrajectoryChe
       fc.converged = r.converged;
       fc.fitness = r.fitness;
       fc.registered.matrix() = r.transform;
-      fc.registered.linear() = Eigen::Quaterniond(r.transform.block<3, 3>(0, 0)).normalized().toRotationMatrix();
+      fc.registered.linear() =
+          Eigen::Quaterniond(r.transform.block<3, 3>(0, 0)).normalized().toRotationMatrix();
       const Eigen::Isometry3d delta = fc.given.inverse() * fc.registered;
       fc.translationError = (fc.registered.translation() - fc.given.translation()).norm();
       fc.rotationErrorDeg = Eigen::AngleAxisd(delta.linear()).angle() * 180.0 / M_PI;
       char text[160];
       if (!r.converged || r.fitness < options.minFitness) {
         fc.flagged = true;
-        std::snprintf(text, sizeof text, "scan-to-map registration failed (fitness %.2f)", r.fitness);
+        std::snprintf(text, sizeof text, "scan-to-map registration failed (fitness %.2f)",
+                      r.fitness);
         fc.problem = text;
       } else if (fc.translationError > options.translationThreshold ||
                  fc.rotationErrorDeg > options.rotationThresholdDeg) {
@@ -108,7 +110,8 @@ TrajectoryCheckResult checkTrajectory(const MapInput& input, const TrajectoryChe
       }
       // A failed registration leaves the frame out of the map; otherwise the registered pose
       // places it.
-      if (fc.converged && fc.fitness >= options.minFitness) map.add(transformed(scan, fc.registered));
+      if (fc.converged && fc.fitness >= options.minFitness)
+        map.add(transformed(scan, fc.registered));
     } else {
       fc.converged = true;
       fc.fitness = 1;

@@ -50,7 +50,7 @@ struct FrameCheck {
   double fitness = 0;
   bool converged = false;
   bool flagged = false;
-  std::string problem;  // why flagged (empty otherwise)
+  std::string problem;                                           // why flagged (empty otherwise)
   Eigen::Isometry3d given = Eigen::Isometry3d::Identity();       // sensor -> world
   Eigen::Isometry3d registered = Eigen::Isometry3d::Identity();  // sensor -> world
 };

@@ -21,7 +21,9 @@ nlohmann::json poseJson(const Eigen::Isometry3d& t) {
 
 }  // namespace
 
-std::string trajectoryReviewKey(std::size_t frame) { return "trajcheck/" + std::to_string(frame); }
+std::string trajectoryReviewKey(std::size_t frame) {
+  return "trajcheck/" + std::to_string(frame);
+}
 
 std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& result) {
   std::vector<std::unique_ptr<Command>> children;

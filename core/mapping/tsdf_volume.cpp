@@ -39,21 +39,23 @@ void TsdfVolume::integrateRay(const Eigen::Vector3d& sensor, const Eigen::Vector
   const Eigen::Vector3d dir = ray / length;
   const double near = std::max(0.0, length - trunc_), far = length + trunc_;
   const double size = options_.voxelSize;
-  traverseVoxels(sensor + dir * near, sensor + dir * far, inv_,
-                 [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-                   const std::uint64_t key = packVoxel(x, y, z);
-                   if (key == kNoVoxel) return true;
-                   const Eigen::Vector3d center =
-                       (Eigen::Vector3d(double(x), double(y), double(z)) + Eigen::Vector3d::Constant(0.5)) * size;
-                   // Distance along the ray from the sample to the return (the projective SDF).
-                   const double sdf = length - (center - sensor).dot(dir);
-                   if (sdf < -trunc_) return true;
-                   const float d = static_cast<float>(std::min(1.0, sdf / trunc_));
-                   TsdfSample& s = table_.insert(key);
-                   s.distance = (s.distance * s.weight + d) / (s.weight + 1.0f);
-                   s.weight += 1.0f;
-                   return true;
-                 });
+  traverseVoxels(
+      sensor + dir * near, sensor + dir * far, inv_,
+      [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+        const std::uint64_t key = packVoxel(x, y, z);
+        if (key == kNoVoxel) return true;
+        const Eigen::Vector3d center =
+            (Eigen::Vector3d(double(x), double(y), double(z)) + Eigen::Vector3d::Constant(0.5)) *
+            size;
+        // Distance along the ray from the sample to the return (the projective SDF).
+        const double sdf = length - (center - sensor).dot(dir);
+        if (sdf < -trunc_) return true;
+        const float d = static_cast<float>(std::min(1.0, sdf / trunc_));
+        TsdfSample& s = table_.insert(key);
+        s.distance = (s.distance * s.weight + d) / (s.weight + 1.0f);
+        s.weight += 1.0f;
+        return true;
+      });
 }
 
 namespace {
@@ -70,8 +72,8 @@ struct EdgeHash {
 
 // Corner c of a cube: bit 0 = +x, bit 1 = +y, bit 2 = +z. The six tetrahedra 0-a-b-7 walk
 // from corner 0 to corner 7 along one axis after another.
-constexpr std::array<std::array<int, 4>, 6> kTetrahedra = {{
-    {0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}}};
+constexpr std::array<std::array<int, 4>, 6> kTetrahedra = {
+    {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}}};
 
 class TetMesher {
  public:
@@ -123,8 +125,10 @@ class TetMesher {
       const std::uint32_t a = vertexOn(lone, others[0], f), b = vertexOn(lone, others[1], f),
                           c = vertexOn(lone, others[2], f);
       const Eigen::Vector3d centre = (pos_[others[0]] + pos_[others[1]] + pos_[others[2]]) / 3;
-      if (loneInside) emit(a, b, c, pos_[lone], centre);
-      else emit(a, b, c, centre, pos_[lone]);
+      if (loneInside)
+        emit(a, b, c, pos_[lone], centre);
+      else
+        emit(a, b, c, centre, pos_[lone]);
       return;
     }
     // Two and two: a quad across the four edges between the sides, as two triangles.

@@ -17,10 +17,10 @@
 namespace s4d::mapping {
 
 struct TsdfOptions {
-  double voxelSize = 0.05;   // metres between distance samples (the mesh resolution)
-  double truncation = 0;     // metres; 0 = 3 voxels
-  int rayStride = 1;         // every k-th return is fused
-  float minWeight = 2.0f;    // samples fused fewer times are unknown (no surface there)
+  double voxelSize = 0.05;  // metres between distance samples (the mesh resolution)
+  double truncation = 0;    // metres; 0 = 3 voxels
+  int rayStride = 1;        // every k-th return is fused
+  float minWeight = 2.0f;   // samples fused fewer times are unknown (no surface there)
   std::size_t maxVoxels = 60'000'000;
   // Throws InvalidArgument naming the first bad field.
   void check() const;
