@@ -97,7 +97,10 @@ void VideoWriter::Impl::open() {
   if (x264) {
     av_opt_set(enc->priv_data, "preset", o.preset.c_str(), 0);
     // A fixed GOP: keyframes exactly every gopSize frames, as the capture pipeline expects.
-    av_opt_set(enc->priv_data, "x264-params", "scenecut=0", 0);
+    // x264's macroblock-tree rate control reads uninitialised padding when a side is not a
+    // multiple of 16 (1080 is not): the same frames then gave other bytes on every run.
+    const bool padded = o.width % 16 != 0 || o.height % 16 != 0;
+    av_opt_set(enc->priv_data, "x264-params", padded ? "scenecut=0:mbtree=0" : "scenecut=0", 0);
   }
   if (oc->oformat->flags & AVFMT_GLOBALHEADER) enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   ret = avcodec_open2(enc.get(), codec, nullptr);

@@ -60,41 +60,24 @@ TEST_F(SynthCapture, WritesTheSloper4dLayout) {
   EXPECT_GT(summary_.humanPoints, 500u);
 }
 
-// Every file is byte-identical except the MP4: the rendered frames are identical (checked
-// while developing by dumping them), but the H.264 bitstream from the video module varies
-// slightly between runs when the generator renders on 2 threads, so the video is compared
-// decoded: a mean difference below half a grey level.
+// Every file is byte-identical, the MP4 too, even when the second run renders on one thread.
+// (The video differed from run to run until x264's macroblock tree was turned off for sizes
+// that are not multiples of 16: it read uninitialised padding.)
 TEST_F(SynthCapture, SameSeedGivesIdenticalFiles) {
   test::TempDir other("synth2");
   NullJobContext job;
-  generateCapture(lightSynthOptions(6.0), other.path() / "seq", job);
+  SynthOptions oneThread = lightSynthOptions(6.0);
+  oneThread.threads = 1;
+  generateCapture(oneThread, other.path() / "seq", job);
   int compared = 0;
   for (const auto& e : fs::recursive_directory_iterator(seq())) {
     if (!e.is_regular_file()) continue;
     const fs::path rel = fs::relative(e.path(), seq());
     ASSERT_TRUE(fs::exists(other.path() / "seq" / rel)) << rel;
-    if (rel.extension() == ".MP4") continue;
     EXPECT_TRUE(readFileBytes(e.path()) == readFileBytes(other.path() / "seq" / rel)) << rel;
     ++compared;
   }
   EXPECT_GT(compared, 130);
-  if (!test::pythonWithNumpyAvailable()) GTEST_SKIP() << "no numpy";
-  const auto r = test::runPython(R"(
-import subprocess, numpy as np
-def frames(p):
-    raw = subprocess.run(["ffmpeg", "-v", "error", "-i", p, "-f", "rawvideo", "-pix_fmt", "rgb24", "-"],
-                         capture_output=True, check=True).stdout
-    return np.frombuffer(raw, np.uint8).reshape(-1, 180, 320, 3).astype(int)
-a = frames(")" + (seq() / "rgb_data/seq001_synth.MP4").string() +
-                                 R"(")
-b = frames(")" + (other.path() / "seq/rgb_data/seq001_synth.MP4").string() +
-                                 R"(")
-assert a.shape == b.shape, (a.shape, b.shape)
-d = np.abs(a - b)
-assert d.mean() < 0.5 and np.percentile(d, 99.9) < 16, (d.mean(), np.percentile(d, 99.9))
-print("ok")
-)");
-  EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
 TEST_F(SynthCapture, HumanPointsLieOnTheTrueMesh) {
