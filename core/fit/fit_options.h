@@ -28,6 +28,15 @@ struct FitOptions {
   // LiDAR return nearby (dropouts, occluders) bias it, so it is off by default (measured).
   double samplesToPointsShare = 0.0;
   double wBoundary = 100.0;  // overlap frames close to the previous segment's result
+  double wPosePrior = 1.0;   // body pose (radians per joint axis) close to the IMU's
+
+  // --- Body pose: which joints the fit may turn away from the IMU pose.
+  //     0 = none (root only), 1 = legs and spine (hips, knees, ankles, spine 1-3),
+  //     2 = all 23 body joints.
+  int poseMode = 1;
+  // Outer rounds (the last ones) in which the pose is free: the earlier rounds settle the
+  // root with the pose held (much cheaper: the pose derivatives are skipped).
+  int poseRounds = 1;
 
   // --- Data term.
   double robustScale = 0.05;        // metres: Cauchy loss scale of the Chamfer residuals

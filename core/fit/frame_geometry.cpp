@@ -25,6 +25,19 @@ Eigen::Vector3d centroid(const VertexMatrix& verts, const std::vector<int>& ids)
   return ids.empty() ? c : Eigen::Vector3d(c / static_cast<double>(ids.size()));
 }
 
+// The joint with the largest skinning weight of each vertex.
+std::vector<int> dominantJoints(const BodyModel& model) {
+  std::vector<int> out(model.vertexCount(), 0);
+  const auto& entries = model.skinEntries();
+  const auto& offsets = model.skinOffsets();
+  for (int v = 0; v < model.vertexCount(); ++v) {
+    double best = -1;
+    for (int e = offsets[v]; e < offsets[v + 1]; ++e)
+      if (entries[e].weight > best) best = entries[e].weight, out[v] = entries[e].index;
+  }
+  return out;
+}
+
 }  // namespace
 
 BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
@@ -41,6 +54,8 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
                                                 thinned(feet.rightHeel), thinned(feet.rightToe)};
   BodyGeometry g;
   g.restPelvis = shaped.joints.row(0).transpose();
+  g.parents = model.parents();
+  const std::vector<int> skinJoint = dominantJoints(model);
   g.frames.resize(last - first + 1);
 
   // Foot-set centroids of the IMU motion on [first-1, last+1] for the stability test.
@@ -57,15 +72,21 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
     FrameGeometry& fg = g.frames[i - first];
     const Eigen::Vector3d origin = g.restPelvis + f.imuTrans;
     fg.imuRotation = rodrigues(Eigen::Vector3d(f.imuPose[0], f.imuPose[1], f.imuPose[2]));
-    for (int j = 0; j < 24; ++j) fg.jointOffsets[j] = body.joints.row(j).transpose() - origin;
+    for (int j = 0; j < 24; ++j) {
+      fg.jointOffsets[j] = body.joints.row(j).transpose() - origin;
+      fg.jointRotations[j] = body.transforms.rotation[j];
+    }
     for (int s = 0; s < 4; ++s)
-      for (const int v : sets[s])
+      for (const int v : sets[s]) {
         fg.footOffsets[s].push_back(body.vertices.row(v).transpose() - origin);
+        fg.footJoints[s].push_back(skinJoint[v]);
+      }
     if (!f.humanPoints.empty()) {
       const auto samples =
           sampleVisibleSurface(body.vertices, model.faces(), f.sensorPosition, sampling);
       fg.sampleOffsets.reserve(samples.size());
       fg.sampleNormals.reserve(samples.size());
+      fg.sampleJoints.reserve(samples.size());
       for (const auto& s : samples) {
         const auto face = model.faces().row(s.face);
         const Eigen::Vector3d a = body.vertices.row(face[0]).transpose();
@@ -75,6 +96,7 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
         if (nrm.norm() < 1e-12) continue;
         fg.sampleOffsets.push_back(s.point - origin);
         fg.sampleNormals.push_back(nrm.normalized());
+        fg.sampleJoints.push_back(skinJoint[face[0]]);
       }
     }
     job.reportProgress(static_cast<double>(i - first + 1) / (last - first + 1),

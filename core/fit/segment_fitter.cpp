@@ -11,14 +11,41 @@
 #include "core/body/lbs.h"
 #include "core/fit/fit_residuals.h"
 #include "core/fit/frame_geometry.h"
+#include "core/fit/pose_chain.h"
+#include "core/fit/posed_residuals.h"
 
 namespace s4d::fit {
 namespace {
 
 using Params = std::array<double, 6>;
 namespace rs = residuals;
+// Derivative passes of the grouped functors: a root block (6) plus a legs-and-spine pose
+// block (27) fit in three passes.
+constexpr int kStride = 12;
+template <typename F>
+using Dynamic = ceres::DynamicAutoDiffCostFunction<F, kStride>;
 
-enum Term { kData, kContact, kSlide, kPrior, kPriorVel, kTrans, kOrient, kJoints, kBound, kTerms };
+enum Term {
+  kData,
+  kContact,
+  kSlide,
+  kPrior,
+  kPriorVel,
+  kTrans,
+  kOrient,
+  kJoints,
+  kBound,
+  kPosePrior,
+  kTerms
+};
+
+std::vector<int> optimisedJoints(int mode) {
+  if (mode == 1) return {1, 2, 3, 4, 5, 6, 7, 8, 9};  // hips, spine1, knees, spine2, ankles, spine3
+  std::vector<int> all;
+  if (mode == 2)
+    for (int j = 1; j < 24; ++j) all.push_back(j);
+  return all;
+}
 
 class CancelCallback : public ceres::IterationCallback {
  public:
@@ -37,48 +64,106 @@ class CancelCallback : public ceres::IterationCallback {
   int iterations_;
 };
 
-Eigen::Matrix3d correction(const Params& x) {
-  return rodrigues(Eigen::Vector3d(x[0], x[1], x[2]));
+// The current variables of the segment: per frame a root block and, when posed, a pose block.
+struct Variables {
+  std::vector<Params> x;
+  std::vector<std::vector<double>> q;  // empty when the pose stays the IMU's
+  bool posed() const { return !q.empty(); }
+};
+
+// Posed world positions of a frame's samples / joints with plain doubles.
+struct FramePlacer {
+  const BodyGeometry& g;
+  const PoseLayout& layout;
+  const FrameGeometry& fg;
+  const Params& x;
+  PosedChain<double> chain;
+  FramePlacer(const BodyGeometry& g_, const PoseLayout& l, const FrameGeometry& f, const Params& x_,
+              const std::vector<double>* q)
+      : g(g_), layout(l), fg(f), x(x_) {
+    computePosedChain(fg, g.parents, layout, q ? q->data() : nullptr, chain);
+  }
+  Eigen::Vector3d point(int joint, const Eigen::Vector3d& a) const {
+    double p[3], w[3];
+    posePoint(chain, fg, joint, a, p);
+    ceres::AngleAxisRotatePoint(x.data(), p, w);
+    return Eigen::Vector3d(w[0], w[1], w[2]) + g.restPelvis + Eigen::Vector3d(x[3], x[4], x[5]);
+  }
+  Eigen::Vector3d direction(int joint, const Eigen::Vector3d& n) const {
+    double p[3], w[3];
+    poseDirection(chain, joint, n, p);
+    ceres::AngleAxisRotatePoint(x.data(), p, w);
+    return Eigen::Vector3d(w[0], w[1], w[2]);
+  }
+};
+
+std::pair<std::size_t, double> nearest(const Eigen::Vector3d& p,
+                                       const std::vector<Eigen::Vector3d>& set) {
+  std::size_t best = 0;
+  double bestD2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    const double d2 = (set[k] - p).squaredNorm();
+    if (d2 < bestD2) bestD2 = d2, best = k;
+  }
+  return {best, bestD2};
 }
 
-// The optimisation problem of one outer round: correspondences fixed at the current params.
+// The optimisation problem of one outer round: correspondences fixed at the current values.
 class RoundProblem {
  public:
-  RoundProblem(const FitInput& in, const BodyGeometry& g, int first, const FitOptions& o,
-               std::vector<Params>& x, const BoundaryAnchor* anchor)
-      : in_(in), g_(g), first_(first), o_(o), x_(x) {
+  RoundProblem(const FitInput& in, const BodyGeometry& g, const PoseLayout& layout, int first,
+               const FitOptions& o, Variables& v, const BoundaryAnchor* anchor)
+      : in_(in), g_(g), layout_(layout), first_(first), o_(o), v_(v) {
+    ctx_.parents = &g_.parents;
+    ctx_.layout = &layout_;
+    ctx_.j0 = g_.restPelvis;
+    ctx_.posed = v_.posed();
     ceres::Problem::Options po;
     po.enable_fast_removal = false;
     problem_ = std::make_unique<ceres::Problem>(po);
-    for (auto& p : x_) problem_->AddParameterBlock(p.data(), 6);
-    const int n = static_cast<int>(x_.size());
+    for (auto& p : v_.x) problem_->AddParameterBlock(p.data(), 6);
+    for (auto& q : v_.q) problem_->AddParameterBlock(q.data(), layout_.size());
+    const int n = static_cast<int>(v_.x.size());
     for (int i = 0; i < n; ++i) {
       addData(i);
       addContact(i);
-      add(kPrior, o_.wPrior, nullptr,
-          new ceres::AutoDiffCostFunction<rs::OrientPrior, 3, 6>(new rs::OrientPrior), {i});
+      add(kPrior, o_.wPrior,
+          new ceres::AutoDiffCostFunction<rs::OrientPrior, 3, 6>(new rs::OrientPrior),
+          {v_.x[i].data()});
+      if (v_.posed())
+        addPoseNear(kPosePrior, o_.wPosePrior, i, std::vector<double>(layout_.size(), 0.0));
     }
     for (int i = 0; i + 1 < n; ++i) {
       addSlide(i);
       const Eigen::Vector3d step =
           in_.frames[first_ + i + 1].imuTrans - in_.frames[first_ + i].imuTrans;
-      add(kPriorVel, o_.wPriorVelocity, nullptr,
+      add(kPriorVel, o_.wPriorVelocity,
           new ceres::AutoDiffCostFunction<rs::VelocityPrior, 3, 6, 6>(new rs::VelocityPrior{step}),
-          {i, i + 1});
-      add(kOrient, o_.wOrient, nullptr,
+          {v_.x[i].data(), v_.x[i + 1].data()});
+      add(kOrient, o_.wOrient,
           new ceres::AutoDiffCostFunction<rs::OrientChange, 9, 6, 6>(
               new rs::OrientChange{g_.frames[i].imuRotation, g_.frames[i + 1].imuRotation}),
-          {i, i + 1});
+          {v_.x[i].data(), v_.x[i + 1].data()});
     }
     for (int i = 1; i + 1 < n; ++i) {
-      add(kTrans, o_.wTrans, nullptr,
+      add(kTrans, o_.wTrans,
           new ceres::AutoDiffCostFunction<rs::TransAccel, 3, 6, 6, 6>(new rs::TransAccel),
-          {i - 1, i, i + 1});
-      add(kJoints, o_.wJoints, nullptr,
+          {v_.x[i - 1].data(), v_.x[i].data(), v_.x[i + 1].data()});
+      // L_jts in two parts: the IMU joints turned by the root, and the pose corrections'
+      // second differences times a typical bone length (the posed chain of three frames
+      // in this term cost more than the rest of the fit together; measured).
+      add(kJoints, o_.wJoints,
           new ceres::AutoDiffCostFunction<rs::JointsAccel, 69, 6, 6, 6>(new rs::JointsAccel{
               g_.frames[i - 1].jointOffsets.data(), g_.frames[i].jointOffsets.data(),
               g_.frames[i + 1].jointOffsets.data()}),
-          {i - 1, i, i + 1});
+          {v_.x[i - 1].data(), v_.x[i].data(), v_.x[i + 1].data()});
+      if (v_.posed()) {
+        auto* cost = new Dynamic<rs::PoseAccel>(new rs::PoseAccel{layout_.size()});
+        for (int k = 0; k < 3; ++k) cost->AddParameterBlock(layout_.size());
+        cost->SetNumResiduals(layout_.size());
+        add(kJoints, o_.wJoints * rs::PoseAccel::kBone * rs::PoseAccel::kBone, cost,
+            {v_.q[i - 1].data(), v_.q[i].data(), v_.q[i + 1].data()});
+      }
     }
     if (anchor) addAnchor(*anchor);
   }
@@ -87,9 +172,9 @@ class RoundProblem {
 
   LossTerms evaluate() {
     LossTerms t;
-    double* out[kTerms] = {&t.meshToPoints, &t.contact,       &t.footSlide,
-                           &t.prior,        &t.priorVelocity, &t.smoothTrans,
-                           &t.smoothOrient, &t.smoothJoints,  &t.boundary};
+    double* out[kTerms] = {&t.meshToPoints,  &t.contact,     &t.footSlide,    &t.prior,
+                           &t.priorVelocity, &t.smoothTrans, &t.smoothOrient, &t.smoothJoints,
+                           &t.boundary,      &t.posePrior};
     for (int k = 0; k < kTerms; ++k) {
       if (ids_[k].empty()) continue;
       ceres::Problem::EvaluateOptions eo;
@@ -101,62 +186,82 @@ class RoundProblem {
   }
 
  private:
-  void add(Term term, double weight, ceres::LossFunction* robust, ceres::CostFunction* cost,
-           std::initializer_list<int> frames) {
+  void add(Term term, double weight, ceres::CostFunction* cost, std::vector<double*> blocks) {
     if (weight <= 0) {
       delete cost;
-      delete robust;
       return;
     }
-    std::vector<double*> blocks;
-    for (const int f : frames) blocks.push_back(x_[f].data());
-    auto* loss = new ceres::ScaledLoss(robust, weight, ceres::TAKE_OWNERSHIP);
+    auto* loss = new ceres::ScaledLoss(nullptr, weight, ceres::TAKE_OWNERSHIP);
     ids_[term].push_back(problem_->AddResidualBlock(cost, loss, blocks));
   }
+
+  // A grouped functor over the root (and pose) blocks of `frames`.
+  template <typename F>
+  void addGrouped(Term term, double weight, F* functor, int residuals,
+                  std::initializer_list<int> frames) {
+    if (weight <= 0 || residuals == 0) {
+      delete functor;
+      return;
+    }
+    auto* cost = new Dynamic<F>(functor);
+    std::vector<double*> blocks;
+    for (const int f : frames) {
+      cost->AddParameterBlock(6);
+      blocks.push_back(v_.x[f].data());
+      if (v_.posed()) {
+        cost->AddParameterBlock(layout_.size());
+        blocks.push_back(v_.q[f].data());
+      }
+    }
+    cost->SetNumResiduals(residuals);
+    add(term, weight, cost, blocks);
+  }
+
+  void addPoseNear(Term term, double weight, int i, std::vector<double> target) {
+    if (weight <= 0) return;
+    const int m = static_cast<int>(target.size());
+    auto* cost = new Dynamic<rs::PoseNear>(new rs::PoseNear{std::move(target)});
+    cost->AddParameterBlock(layout_.size());
+    cost->SetNumResiduals(m);
+    add(term, weight, cost, {v_.q[i].data()});
+  }
+
+  const std::vector<double>* pose(int i) const { return v_.posed() ? &v_.q[i] : nullptr; }
 
   void addData(int i) {
     const FitFrame& f = in_.frames[first_ + i];
     const FrameGeometry& fg = g_.frames[i];
     if (static_cast<int>(f.humanPoints.size()) < o_.minHumanPoints || fg.sampleOffsets.empty())
       return;
-    const Eigen::Matrix3d r = correction(x_[i]);
-    const Eigen::Vector3d t(x_[i][3], x_[i][4], x_[i][5]);
+    const FramePlacer place(g_, layout_, fg, v_.x[i], pose(i));
     std::vector<Eigen::Vector3d> samples(fg.sampleOffsets.size());
     for (std::size_t k = 0; k < samples.size(); ++k)
-      samples[k] = placeOffset(r, fg.sampleOffsets[k], g_.restPelvis, t);
+      samples[k] = place.point(fg.sampleJoints[k], fg.sampleOffsets[k]);
     const double maxD2 = o_.maxCorrespondence * o_.maxCorrespondence;
-    const auto nearest = [&](const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& set) {
-      std::size_t best = 0;
-      double bestD2 = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < set.size(); ++k) {
-        const double d2 = (set[k] - p).squaredNorm();
-        if (d2 < bestD2) bestD2 = d2, best = k;
-      }
-      return std::pair(best, bestD2);
-    };
+    auto* functor = new rs::FrameData;
+    functor->ctx = ctx_;
+    functor->fg = &fg;
+    functor->scale = o_.robustScale;
     for (const auto& y : f.humanPoints) {
       const auto [k, d2] = nearest(y, samples);
       if (d2 > maxD2) continue;
-      add(kData, o_.wMeshToPoints, new ceres::CauchyLoss(o_.robustScale),
-          new ceres::AutoDiffCostFunction<rs::PointToPlane, 1, 6>(
-              new rs::PointToPlane{fg.sampleOffsets[k], fg.sampleNormals[k], y, g_.restPelvis}),
-          {i});
+      functor->pairs.push_back(
+          {fg.sampleOffsets[k], fg.sampleNormals[k], y, fg.sampleJoints[k], 1.0, true});
     }
     // The other Chamfer direction on a subset of the samples (about two per point).
-    if (o_.samplesToPointsShare <= 0) return;
-    const std::size_t want = 2 * f.humanPoints.size();
-    const std::size_t stride = std::max<std::size_t>(1, samples.size() / want);
-    const std::size_t used = (samples.size() + stride - 1) / stride;
-    const double w =
-        o_.wMeshToPoints * o_.samplesToPointsShare * double(f.humanPoints.size()) / double(used);
-    for (std::size_t k = 0; k < samples.size(); k += stride) {
-      const auto [m, d2] = nearest(samples[k], f.humanPoints);
-      if (d2 > maxD2) continue;
-      add(kData, w, new ceres::CauchyLoss(o_.robustScale),
-          new ceres::AutoDiffCostFunction<rs::PointToPoint, 3, 6>(
-              new rs::PointToPoint{fg.sampleOffsets[k], f.humanPoints[m], g_.restPelvis}),
-          {i});
+    if (o_.samplesToPointsShare > 0) {
+      const std::size_t want = 2 * f.humanPoints.size();
+      const std::size_t stride = std::max<std::size_t>(1, samples.size() / want);
+      const std::size_t used = (samples.size() + stride - 1) / stride;
+      const double w = o_.samplesToPointsShare * double(f.humanPoints.size()) / double(used);
+      for (std::size_t k = 0; k < samples.size(); k += stride) {
+        const auto [m, d2] = nearest(samples[k], f.humanPoints);
+        if (d2 > maxD2) continue;
+        functor->pairs.push_back({fg.sampleOffsets[k], Eigen::Vector3d::Zero(), f.humanPoints[m],
+                                  fg.sampleJoints[k], std::sqrt(w), false});
+      }
     }
+    addGrouped(kData, o_.wMeshToPoints, functor, functor->residualCount(), {i});
   }
 
   // Per stable sole set, its lowest vertex onto the local scene plane: the set's vertices
@@ -164,43 +269,49 @@ class RoundProblem {
   void addContact(int i) {
     if (!in_.scene || in_.scene->size() == 0) return;
     const FrameGeometry& fg = g_.frames[i];
-    const Eigen::Matrix3d r = correction(x_[i]);
-    const Eigen::Vector3d t(x_[i][3], x_[i][4], x_[i][5]);
+    const FramePlacer place(g_, layout_, fg, v_.x[i], pose(i));
+    auto* functor = new rs::FrameContact;
+    functor->ctx = ctx_;
+    functor->fg = &fg;
     for (int s = 0; s < 4; ++s) {
       if (!fg.footStable[s]) continue;
       double lowest = std::numeric_limits<double>::infinity();
-      const Eigen::Vector3d* best = nullptr;
+      int best = -1;
       std::optional<ScenePlane> bestPlane;
-      for (const auto& a : fg.footOffsets[s]) {
-        const Eigen::Vector3d p = placeOffset(r, a, g_.restPelvis, t);
+      for (std::size_t k = 0; k < fg.footOffsets[s].size(); ++k) {
+        const Eigen::Vector3d p = place.point(fg.footJoints[s][k], fg.footOffsets[s][k]);
         const auto plane = in_.scene->localPlane(p, o_.contactRadius);
         if (!plane) continue;
         const double h = plane->signedDistance(p);
-        if (h < lowest) lowest = h, best = &a, bestPlane = plane;
+        if (h < lowest) lowest = h, best = static_cast<int>(k), bestPlane = plane;
       }
-      if (!best) continue;
-      add(kContact, o_.wContact, nullptr,
-          new ceres::AutoDiffCostFunction<rs::OnPlane, 1, 6>(
-              new rs::OnPlane{*best, bestPlane->point, bestPlane->normal, g_.restPelvis}),
-          {i});
+      if (best < 0) continue;
+      functor->touches.push_back(
+          {fg.footOffsets[s][best], bestPlane->point, bestPlane->normal, fg.footJoints[s][best]});
     }
+    const int m = static_cast<int>(functor->touches.size());
+    addGrouped(kContact, o_.wContact, functor, m, {i});
   }
 
   void addSlide(int i) {
     const FrameGeometry &f0 = g_.frames[i], &f1 = g_.frames[i + 1];
+    auto* functor = new rs::PairSlide;
+    functor->ctx = ctx_;
+    functor->fg0 = &f0;
+    functor->fg1 = &f1;
     for (int s = 0; s < 4; ++s) {
       if (!f0.footStable[s] || !f1.footStable[s]) continue;
       const std::size_t m = std::min(f0.footOffsets[s].size(), f1.footOffsets[s].size());
-      for (std::size_t v = 0; v < m; ++v)
-        add(kSlide, o_.wFootSlide, nullptr,
-            new ceres::AutoDiffCostFunction<rs::NoSlide, 3, 6, 6>(
-                new rs::NoSlide{f0.footOffsets[s][v], f1.footOffsets[s][v], g_.restPelvis}),
-            {i, i + 1});
+      for (std::size_t k = 0; k < m; ++k)
+        functor->vertices.push_back(
+            {f0.footOffsets[s][k], f1.footOffsets[s][k], f0.footJoints[s][k], f1.footJoints[s][k]});
     }
+    const int m = 3 * static_cast<int>(functor->vertices.size());
+    addGrouped(kSlide, o_.wFootSlide, functor, m, {i, i + 1});
   }
 
   void addAnchor(const BoundaryAnchor& anchor) {
-    const int n = static_cast<int>(x_.size());
+    const int n = static_cast<int>(v_.x.size());
     for (std::size_t k = 0; k < anchor.poses.size(); ++k) {
       const int i = anchor.first + static_cast<int>(k) - first_;
       if (i < 0 || i >= n) continue;
@@ -214,39 +325,54 @@ class RoundProblem {
         functor->target[c] = v[c];
         functor->target[3 + c] = anchor.trans[k][c];
       }
-      add(kBound, o_.wBoundary, nullptr, new ceres::AutoDiffCostFunction<rs::Anchor, 6, 6>(functor),
-          {i});
+      add(kBound, o_.wBoundary, new ceres::AutoDiffCostFunction<rs::Anchor, 6, 6>(functor),
+          {v_.x[i].data()});
+      if (!v_.posed()) continue;
+      // The anchor's body pose as a correction of this frame's IMU pose.
+      const SmplPose& imu = in_.frames[first_ + i].imuPose;
+      std::vector<double> target(layout_.size());
+      for (std::size_t s = 0; s < layout_.joints.size(); ++s) {
+        const int j = layout_.joints[s];
+        const Eigen::Matrix3d local =
+            rodrigues(Eigen::Vector3d(imu[3 * j], imu[3 * j + 1], imu[3 * j + 2])).transpose() *
+            rodrigues(Eigen::Vector3d(p[3 * j], p[3 * j + 1], p[3 * j + 2]));
+        const Eigen::AngleAxisd d(local);
+        for (int c = 0; c < 3; ++c) target[3 * s + c] = d.angle() * d.axis()[c];
+      }
+      addPoseNear(kBound, o_.wBoundary, i, std::move(target));
     }
   }
 
   const FitInput& in_;
   const BodyGeometry& g_;
+  const PoseLayout& layout_;
   int first_;
   const FitOptions& o_;
-  std::vector<Params>& x_;
+  Variables& v_;
+  rs::PosedContext ctx_;
   std::unique_ptr<ceres::Problem> problem_;
   std::vector<ceres::ResidualBlockId> ids_[kTerms];
 };
 
-// RMS point-to-plane distance of each frame's human points to the nearest sample.
-double dataRms(const FitFrame& f, const FrameGeometry& fg, const Params& x,
-               const Eigen::Vector3d& j0) {
+// RMS point-to-plane distance of each frame's human points to the nearest posed sample.
+double dataRms(const FitFrame& f, const FramePlacer& place) {
+  const FrameGeometry& fg = place.fg;
   if (f.humanPoints.empty() || fg.sampleOffsets.empty()) return std::nan("");
-  const Eigen::Matrix3d r = correction(x);
-  const Eigen::Vector3d t(x[3], x[4], x[5]);
+  std::vector<Eigen::Vector3d> samples(fg.sampleOffsets.size());
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    samples[k] = place.point(fg.sampleJoints[k], fg.sampleOffsets[k]);
   double sum = 0;
   for (const auto& y : f.humanPoints) {
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t bk = 0;
-    for (std::size_t k = 0; k < fg.sampleOffsets.size(); ++k) {
-      const double d2 = (placeOffset(r, fg.sampleOffsets[k], j0, t) - y).squaredNorm();
-      if (d2 < best) best = d2, bk = k;
-    }
-    const double d =
-        (r * fg.sampleNormals[bk]).dot(placeOffset(r, fg.sampleOffsets[bk], j0, t) - y);
+    const std::size_t k = nearest(y, samples).first;
+    const double d = place.direction(fg.sampleJoints[k], fg.sampleNormals[k]).dot(samples[k] - y);
     sum += d * d;
   }
   return std::sqrt(sum / f.humanPoints.size());
+}
+
+Eigen::Vector3d logRotation(const Eigen::Matrix3d& r) {
+  const Eigen::AngleAxisd aa(r);
+  return aa.angle() * aa.axis();
 }
 
 }  // namespace
@@ -257,18 +383,27 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
   const auto start = std::chrono::steady_clock::now();
   SubJobContext geomJob(job, 0.0, 0.2);
   const BodyGeometry g = computeBodyGeometry(input, first, last, options, geomJob);
+  const PoseLayout layout(optimisedJoints(options.poseMode));
   const int n = last - first + 1;
-  std::vector<Params> x(n);
+  Variables v;
+  v.x.resize(n);
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d& t = input.frames[first + i].imuTrans;
-    x[i] = {0, 0, 0, t.x(), t.y(), t.z()};
+    v.x[i] = {0, 0, 0, t.x(), t.y(), t.z()};
   }
+  if (layout.size() > 0) v.q.assign(n, std::vector<double>(layout.size(), 0.0));
   FitResult result;
   result.first = first;
   result.last = last;
+  result.frameDataRmsImu.resize(n);
+  for (int i = 0; i < n; ++i)
+    result.frameDataRmsImu[i] =
+        dataRms(input.frames[first + i], FramePlacer(g, layout, g.frames[i], v.x[i], nullptr));
   for (int round = 0; round < options.outerRounds; ++round) {
     job.throwIfCancelled();
-    RoundProblem rp(input, g, first, options, x, anchor);
+    RoundProblem rp(input, g, layout, first, options, v, anchor);
+    if (round < options.outerRounds - options.poseRounds)
+      for (auto& q : v.q) rp.problem().SetParameterBlockConstant(q.data());
     if (round == 0) result.initial = rp.evaluate();
     ceres::Solver::Options so;
     so.max_num_iterations = options.iterations;
@@ -292,13 +427,23 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
   result.trans.resize(n);
   result.frameDataRms.resize(n);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Matrix3d r = correction(x[i]) * g.frames[i].imuRotation;
-    const Eigen::AngleAxisd aa(r);
-    const Eigen::Vector3d v = aa.angle() * aa.axis();
-    result.poses[i] = input.frames[first + i].imuPose;
-    for (int c = 0; c < 3; ++c) result.poses[i][c] = v[c];
-    result.trans[i] = Eigen::Vector3d(x[i][3], x[i][4], x[i][5]);
-    result.frameDataRms[i] = dataRms(input.frames[first + i], g.frames[i], x[i], g.restPelvis);
+    const Params& x = v.x[i];
+    const Eigen::Matrix3d corr = rodrigues(Eigen::Vector3d(x[0], x[1], x[2]));
+    SmplPose& pose = result.poses[i];
+    pose = input.frames[first + i].imuPose;
+    const Eigen::Vector3d root = logRotation(corr * g.frames[i].imuRotation);
+    for (int c = 0; c < 3; ++c) pose[c] = root[c];
+    for (std::size_t s = 0; s < layout.joints.size(); ++s) {
+      const int j = layout.joints[s];
+      const double* d = &v.q[i][3 * s];
+      const Eigen::Vector3d local =
+          logRotation(rodrigues(Eigen::Vector3d(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2])) *
+                      rodrigues(Eigen::Vector3d(d[0], d[1], d[2])));
+      for (int c = 0; c < 3; ++c) pose[3 * j + c] = local[c];
+    }
+    result.trans[i] = Eigen::Vector3d(x[3], x[4], x[5]);
+    const FramePlacer place(g, layout, g.frames[i], x, v.posed() ? &v.q[i] : nullptr);
+    result.frameDataRms[i] = dataRms(input.frames[first + i], place);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   job.reportProgress(1.0, "segment fitted");

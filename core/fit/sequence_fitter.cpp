@@ -28,13 +28,16 @@ std::vector<SegmentRange> planSegments(int first, int last, int k, int overlap) 
 
 namespace {
 
+// Every joint's rotation slerped from a to b.
 SmplPose blendPose(const SmplPose& a, const SmplPose& b, double w) {
-  SmplPose p = b;  // body pose: both segments keep the IMU's
-  const Eigen::Quaterniond qa(rodrigues(Eigen::Vector3d(a[0], a[1], a[2])));
-  const Eigen::Quaterniond qb(rodrigues(Eigen::Vector3d(b[0], b[1], b[2])));
-  const Eigen::AngleAxisd aa(qa.slerp(w, qb));
-  const Eigen::Vector3d v = aa.angle() * aa.axis();
-  for (int c = 0; c < 3; ++c) p[c] = v[c];
+  SmplPose p = b;
+  for (int j = 0; j < 24; ++j) {
+    const Eigen::Quaterniond qa(rodrigues(Eigen::Vector3d(a[3 * j], a[3 * j + 1], a[3 * j + 2])));
+    const Eigen::Quaterniond qb(rodrigues(Eigen::Vector3d(b[3 * j], b[3 * j + 1], b[3 * j + 2])));
+    const Eigen::AngleAxisd aa(qa.slerp(w, qb));
+    const Eigen::Vector3d v = aa.angle() * aa.axis();
+    for (int c = 0; c < 3; ++c) p[3 * j + c] = v[c];
+  }
   return p;
 }
 

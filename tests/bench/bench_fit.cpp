@@ -1,6 +1,7 @@
 // Joint fit speed on a generated capture (light generator settings, 11 s = 220 LiDAR frames):
-// one segment of k = 50 / 100 / 200 frames at default options, and the ICP baseline on
-// 100 frames. Budget: a 100-frame segment in under 5 s on 2 cores.
+// one segment of k = 50 / 100 / 200 frames at default options (body pose of the legs and
+// spine), k = 100 with the root only and with all 23 joints, and the ICP baseline on 100
+// frames. Budget: a 100-frame segment in under 5 s on 2 cores.
 
 #include <benchmark/benchmark.h>
 
@@ -42,6 +43,20 @@ void BM_FitSegment(benchmark::State& state) {
   state.counters["frames"] = k;
 }
 BENCHMARK(BM_FitSegment)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// k = 100 by pose mode: 0 root only, 1 legs and spine (default), 2 all 23 joints.
+void BM_FitSegmentPoseMode(benchmark::State& state) {
+  const auto& in = input();
+  fit::FitOptions o;
+  o.poseMode = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    NullJobContext job;
+    const fit::FitResult r = fit::fitSegment(in, 0, 99, o, job);
+    benchmark::DoNotOptimize(r.trans.data());
+    state.counters["iterations"] = r.iterations;
+  }
+}
+BENCHMARK(BM_FitSegmentPoseMode)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_IcpBaseline(benchmark::State& state) {
   const auto& in = input();
