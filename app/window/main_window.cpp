@@ -17,6 +17,8 @@
 #include "app/jobs/job_status_widget.h"
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
+#include "app/window/evaluation_controller.h"
+#include "app/window/export_controller.h"
 #include "app/window/review_panes_controller.h"
 #include "app/window/plugin_controller.h"
 #include "app/window/scene_layers_controller.h"
@@ -57,6 +59,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
           [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
   reviewPanes_ = new ReviewPanesController(this, actions_, jobs_, sequenceView_,
                                            StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
+  new ExportController(this);      // File > Export Sequence... (Ctrl+E)
+  new EvaluationController(this);  // Review > Evaluate against ground truth, Evaluation dock
   new TrackEditController(this);  // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
@@ -180,6 +184,7 @@ void MainWindow::createActions() {
 void MainWindow::createMenus() {
   auto* a = actions_;
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->setObjectName("fileMenu");
   file->addAction(a->action("file.open"));
   recentMenu_ = file->addMenu(tr("Open &Recent"));
   rebuildRecentMenu();
@@ -193,12 +198,14 @@ void MainWindow::createMenus() {
   edit->addAction(a->action("edit.undo"));
   edit->addAction(a->action("edit.redo"));
   QMenu* review = menuBar()->addMenu(tr("&Review"));
+  review->setObjectName("reviewMenu");
   for (const char* id : {"review.bookmark", "review.prevBookmark", "review.nextBookmark"}) review->addAction(a->action(id));
   QMenu* play = menuBar()->addMenu(tr("&Playback"));
   for (const char* id : {"play.toggle", "play.prev", "play.next", "play.prev10", "play.next10", "play.start", "play.end",
                          "play.goto", "play.slower", "play.faster"})
     play->addAction(a->action(id));
   QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->setObjectName("viewMenu");
   for (const char* id : {"view.reset", "view.top", "view.front", "view.side", "timeline.all"}) view->addAction(a->action(id));
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());

@@ -8,8 +8,12 @@
 
 #include "app/jobs/job_runner.h"
 #include "app/project/project_session.h"
+#include "app/window/accepted_fit_motion.h"
 #include "app/window/action_registry.h"
+#include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
+#include "core/base/log.h"
+#include "core/export/export_inputs.h"
 #include "core/sequence/sequence.h"
 #include "widgets/common/latest_request_worker.h"
 #include "widgets/panels/plot_panel.h"
@@ -34,6 +38,9 @@ ReviewPanesController::ReviewPanesController(QMainWindow* window, ActionRegistry
   dock->setWidget(plots_);
   window->addDockWidget(Qt::RightDockWidgetArea, dock);
   createActions(window);
+  // The accepted fits need the scene layers' IMU rows: refresh once those are loaded.
+  connect(view_->sceneLayers(), &SceneLayersController::dataLoaded, this,
+          &ReviewPanesController::refreshAcceptedFit);
   auto* pb = panes_->playback;
   connect(pb, &ui::PlaybackController::currentFrameChanged, this,
           &ReviewPanesController::onFrameChanged);
@@ -142,6 +149,9 @@ void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence
   worker_->setHandler({});
   sequence_ = std::move(sequence);
   extras_.reset();
+  camera_.reset();
+  lidarToCamera_ = Eigen::Matrix4d::Identity();
+  acceptedFitSignature_.clear();
   shownVideoFrame_ = shownLidarFrame_ = -1;
   panes_->video->setOverlay(nullptr);
   plots_->clear();
@@ -187,6 +197,8 @@ void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extra
       r.lidarFrame = p.lidarFrame;
       r.lidarCloud = cloud.get();
       r.layers = p.layers;
+      r.camera = p.camera;
+      r.lidarToCamera = p.lidarToCamera;
       *out = overlay::buildFrameOverlay(*inputs, r);
     }
     QMetaObject::invokeMethod(
@@ -201,7 +213,6 @@ void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extra
         Qt::QueuedConnection);
   });
   refreshClocksAndLanes();
-  fillPlots();
   requestOverlay();
   emit extrasLoaded();
 }
@@ -229,18 +240,77 @@ void ReviewPanesController::refreshClocksAndLanes() {
   }
   view_->setLaneExtras(extras_->imuFrames, extras_->imuRate, extras_->overlay, std::move(lanes));
   view_->setStreamClocks(clocks);
+  fillPlots();  // the 100 Hz foot heights follow the IMU clock
+  refreshCalibration();
+  refreshAcceptedFit();
+}
+
+void ReviewPanesController::refreshCalibration() {
+  std::optional<CameraIntrinsics> camera = extras_->overlay ? extras_->overlay->camera : std::nullopt;
+  Eigen::Matrix4d lidarToCamera = Eigen::Matrix4d::Identity();
+  if (extras_->overlay) lidarToCamera = extras_->overlay->lidarToCamera;
+  if (project_) {
+    try {
+      applyProjectCalibration(project_->store(), camera, lidarToCamera);
+    } catch (const std::exception& e) {
+      log::warning("overlays keep the dataset's calibration: ", e.what());
+    }
+  }
+  const bool changed = camera.has_value() != camera_.has_value() ||
+                       (camera && !(camera->fx == camera_->fx && camera->fy == camera_->fy &&
+                                    camera->cx == camera_->cx && camera->cy == camera_->cy &&
+                                    camera->dist == camera_->dist)) ||
+                       lidarToCamera != lidarToCamera_;
+  camera_ = camera;
+  lidarToCamera_ = lidarToCamera;
+  if (changed) requestOverlay();
+}
+
+void ReviewPanesController::refreshAcceptedFit() {
+  SceneLayersController* layers = view_->sceneLayers();
+  const SceneLayerData* data = layers->data();
+  if (!data || !project_) {
+    acceptedFitSignature_.clear();
+    if (layers->hasAcceptedFit()) layers->setAcceptedFitMotion(nullptr);
+    return;
+  }
+  try {
+    const std::string signature = acceptedFitSignature(project_->store());
+    if (signature == acceptedFitSignature_ && !signature.empty()) return;
+    acceptedFitSignature_ = signature;
+    layers->setAcceptedFitMotion(
+        std::make_shared<const FrameMotion>(acceptedFitMotion(*data, project_->store())));
+  } catch (const std::exception& e) {
+    log::warning("no fitted (accepted) body: ", e.what());
+    layers->setAcceptedFitMotion(nullptr);
+  }
 }
 
 void ReviewPanesController::fillPlots() {
-  plots_->clear();
+  // Replaced by id, not cleared: evaluation curves on the same panel stay.
   if (!extras_) return;
-  if (!extras_->leftFoot.times.empty())
+  if (!extras_->imuLeftFoot.times.empty()) {
+    // The mocap npz at its own rate, placed on master time by the IMU clock model.
+    const auto& clock = view_->streamClocks().imu.model;
+    auto toMaster = [&clock](const std::vector<double>& t) {
+      std::vector<double> m(t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) m[i] = clock.toMaster(t[i]);
+      return m;
+    };
+    plots_->setPlot(ui::Plot{"imu.feet",
+                             tr("IMU feet (m)"),
+                             {{tr("left"), QColor(120, 200, 255), toMaster(extras_->imuLeftFoot.times),
+                               extras_->imuLeftFoot.values},
+                              {tr("right"), QColor(255, 160, 90),
+                               toMaster(extras_->imuRightFoot.times), extras_->imuRightFoot.values}}});
+  } else if (!extras_->leftFoot.times.empty()) {
     plots_->setPlot(ui::Plot{
         "imu.feet",
         tr("IMU feet (m)"),
         {{tr("left"), QColor(120, 200, 255), extras_->leftFoot.times, extras_->leftFoot.values},
          {tr("right"), QColor(255, 160, 90), extras_->rightFoot.times,
           extras_->rightFoot.values}}});
+  }
   if (!extras_->performerPoints.times.empty())
     plots_->setPlot(ui::Plot{"performer.points",
                              tr("performer points"),
@@ -262,6 +332,8 @@ void ReviewPanesController::requestOverlay() {
     pending_.lidarFrame = panes_->playback->currentFrame();
     pending_.videoFrame = view_->videoFrameForTime(panes_->playback->currentTime());
     pending_.layers = layers_;
+    pending_.camera = camera_;
+    pending_.lidarToCamera = lidarToCamera_;
   }
   worker_->request(++requestSerial_);
 }

@@ -8,9 +8,12 @@
 #include <QPointer>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include "app/project/project_session.h"
 #include "app/window/sequence_extras.h"
+#include "core/model/camera.h"
 #include "core/overlay/overlay_primitives.h"
 
 class QMainWindow;
@@ -50,6 +53,10 @@ class ReviewPanesController : public QObject {
   // The frames of the newest overlay handed to the video pane (-1 before any).
   int overlayVideoFrame() const { return shownVideoFrame_; }
   int overlayLidarFrame() const { return shownLidarFrame_; }
+  // The calibration the overlays project with: the project's calib.intrinsics /
+  // calib.extrinsics where stored, else the dataset's (nullopt camera: none).
+  const std::optional<CameraIntrinsics>& overlayCamera() const { return camera_; }
+  const Eigen::Matrix4d& overlayLidarToCamera() const { return lidarToCamera_; }
 
   // Moves the playhead to the next / previous item of the timeline's selected lane.
   void jumpToItem(int direction);
@@ -63,6 +70,8 @@ class ReviewPanesController : public QObject {
   struct Pending {
     int videoFrame = -1, lidarFrame = -1;
     overlay::OverlayLayers layers;
+    std::optional<CameraIntrinsics> camera;
+    std::optional<Eigen::Matrix4d> lidarToCamera;
   };
   void createActions(QMainWindow* window);
   void onFrameChanged(int frame, double time);
@@ -70,6 +79,8 @@ class ReviewPanesController : public QObject {
   void onExtras(std::shared_ptr<const SequenceExtras> extras);
   void refreshClocksAndLanes();
   void fillPlots();
+  void refreshCalibration();
+  void refreshAcceptedFit();
 
   ActionRegistry* actions_;
   JobRunner* jobs_;
@@ -86,6 +97,9 @@ class ReviewPanesController : public QObject {
   int requestSerial_ = 0;
   int shownVideoFrame_ = -1, shownLidarFrame_ = -1;
   int extrasJob_ = 0;
+  std::optional<CameraIntrinsics> camera_;
+  Eigen::Matrix4d lidarToCamera_ = Eigen::Matrix4d::Identity();
+  std::string acceptedFitSignature_;
 };
 
 }  // namespace s4d::app

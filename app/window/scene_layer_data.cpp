@@ -156,12 +156,13 @@ SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptio
   return out;
 }
 
-BodyMeshes bodiesAt(const SceneLayerData& data, int frame) {
+BodyMeshes bodiesAt(const SceneLayerData& data, int frame, const FrameMotion* fitted) {
   BodyMeshes out;
   out.frame = frame;
   if (!data.bodyModel) return out;
   out.imu = skin(*data.bodyModel, data.imu, frame);
   out.truth = skin(*data.bodyModel, data.truth, frame);
+  if (fitted) out.fitted = skin(*data.bodyModel, *fitted, frame);
   return out;
 }
 

@@ -75,9 +75,10 @@ SmplMotion readGroundTruthMotion(const std::filesystem::path& npz);
 
 struct BodyMeshes {
   int frame = -1;
-  std::optional<VertexMatrix> imu, truth;
+  std::optional<VertexMatrix> imu, truth, fitted;
 };
-BodyMeshes bodiesAt(const SceneLayerData& data, int frame);
+// `fitted` (may be null): the accepted fits (accepted_fit_motion.h).
+BodyMeshes bodiesAt(const SceneLayerData& data, int frame, const FrameMotion* fitted = nullptr);
 
 // cam_pose (world -> OpenCV camera) = lidar2cam * world2lidar of that LiDAR frame's pose.
 std::optional<Eigen::Matrix4d> cameraPoseAt(const SceneLayerData& data, const Trajectory& lidar,

@@ -49,7 +49,7 @@ SceneLayersController::SceneLayersController(ui::ViewportWidget* viewport, ui::L
   scene_ = std::make_unique<ui::SceneMapLayer>(r);
   human_ = std::make_unique<ui::HumanPointsLayer>(r);
   imuBody_ = std::make_unique<ui::BodyMeshLayer>(r, tr("IMU body"), QColor(90, 160, 255));
-  fittedBody_ = std::make_unique<ui::BodyMeshLayer>(r, tr("Fitted body"), QColor(250, 170, 60));
+  fittedBody_ = std::make_unique<ui::BodyMeshLayer>(r, tr("fitted (accepted)"), QColor(250, 170, 60));
   truthBody_ =
       std::make_unique<ui::BodyMeshLayer>(r, tr("Ground-truth body"), QColor(120, 220, 120));
   performerTraj_ = std::make_unique<ui::TrajectoryLayer>(r, QColor(255, 120, 200));
@@ -172,6 +172,7 @@ void SceneLayersController::clear() {
   bodyWorker_->setHandler({});
   loadJob_.reset();
   data_.reset();
+  setAcceptedFitMotion(nullptr);
   sequence_.reset();
   frame_ = -1;
   hasFollowAnchor_ = false;
@@ -205,7 +206,12 @@ void SceneLayersController::onDataLoaded(std::shared_ptr<const SceneLayerData> d
                               tr("no RGB_info in the labels"));
   }
   bodyWorker_->setHandler([this, data = data_, generation](int frame) {
-    auto bodies = std::make_shared<const BodyMeshes>(bodiesAt(*data, frame));
+    std::shared_ptr<const FrameMotion> fitted;
+    {
+      std::lock_guard lock(fittedMutex_);
+      fitted = fitted_;
+    }
+    auto bodies = std::make_shared<const BodyMeshes>(bodiesAt(*data, frame, fitted.get()));
     QMetaObject::invokeMethod(
         this, [this, bodies, generation] { onBodies(bodies, generation); }, Qt::QueuedConnection);
   });
@@ -234,7 +240,8 @@ void SceneLayersController::applyFrame() {
   if (follow_ && p >= 0)
     followTo(data_->performerTrajectory[static_cast<std::size_t>(p)].translation);
   const bool wantBodies = (visible_[SceneLayerIds::imuBody] && !data_->imu.empty()) ||
-                          (visible_[SceneLayerIds::truthBody] && !data_->truth.empty());
+                          (visible_[SceneLayerIds::truthBody] && !data_->truth.empty()) ||
+                          (visible_[SceneLayerIds::fittedBody] && hasAcceptedFit());
   if (wantBodies) bodyWorker_->request(frame_);
   requestRender();
 }
@@ -250,8 +257,21 @@ void SceneLayersController::onBodies(std::shared_ptr<const BodyMeshes> bodies,
   };
   show(*imuBody_, bodies->imu);
   show(*truthBody_, bodies->truth);
+  show(*fittedBody_, bodies->fitted);
   requestRender();
   emit bodiesShown(bodies->frame);
+}
+
+void SceneLayersController::setAcceptedFitMotion(std::shared_ptr<const FrameMotion> fitted) {
+  {
+    std::lock_guard lock(fittedMutex_);
+    fitted_ = std::move(fitted);
+  }
+  if (panel_)
+    panel_->setLayerAvailable(SceneLayerIds::fittedBody, hasAcceptedFit(),
+                              tr("no accepted fit in the project"));
+  if (!hasAcceptedFit()) fittedBody_->clearFrame();
+  applyFrame();
 }
 
 void SceneLayersController::followTo(const Eigen::Vector3d& target) {
@@ -296,7 +316,9 @@ void SceneLayersController::setLayerVisible(const QString& id, bool visible) {
     const QSignalBlocker block(it->second);
     it->second->setChecked(visible);
   }
-  if (visible && (id == SceneLayerIds::imuBody || id == SceneLayerIds::truthBody)) applyFrame();
+  if (visible && (id == SceneLayerIds::imuBody || id == SceneLayerIds::truthBody ||
+                  id == SceneLayerIds::fittedBody))
+    applyFrame();
   requestRender();
 }
 

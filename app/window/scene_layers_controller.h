@@ -12,6 +12,7 @@
 #include <QVector3D>
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include "app/window/scene_layer_data.h"
 
@@ -70,6 +71,10 @@ class SceneLayersController : public QObject {
   // View actions (layer toggles, follow, colour-by) with their default shortcuts.
   void registerActions(ActionRegistry& registry);
 
+  // The project's accepted fits as the "fitted (accepted)" body (null or empty: none).
+  void setAcceptedFitMotion(std::shared_ptr<const FrameMotion> fitted);
+  bool hasAcceptedFit() const { return fitted_ && !fitted_->empty(); }
+
   const SceneLayerData* data() const { return data_.get(); }
   ui::SceneMapLayer* sceneMap() const { return scene_.get(); }
   ui::HumanPointsLayer* humanPoints() const { return human_.get(); }
@@ -111,6 +116,8 @@ class SceneLayersController : public QObject {
   std::shared_ptr<CancellableJobContext> loadJob_;
   std::shared_ptr<const Sequence> sequence_;
   std::shared_ptr<const SceneLayerData> data_;
+  std::shared_ptr<const FrameMotion> fitted_;  // read by the body worker (guarded)
+  mutable std::mutex fittedMutex_;
   std::map<QString, bool> visible_;
   std::map<QString, QAction*> toggles_;
   qulonglong generation_ = 0;

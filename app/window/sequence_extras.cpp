@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/labels/dataset_params.h"
+#include "core/mocap/bvh_to_smpl.h"
 #include "core/sequence/sequence.h"
 #include "core/sync/jump_peaks.h"
 
@@ -37,6 +38,18 @@ void addFootCurves(const overlay::OverlayInputs& in, const std::vector<double>& 
   out.rightFoot = {feet.times, feet.right};
 }
 
+// The mocap npz's own samples (100 Hz), so short jumps are not undersampled at LiDAR rate.
+void addNpzFootCurves(const overlay::OverlayInputs& in, const std::filesystem::path& npz,
+                      SequenceExtras& out) {
+  if (npz.empty() || !in.body) return;
+  const SmplMotion m = mocap::readSmplMotionNpz(npz);
+  if (m.poses.empty()) return;
+  out.imuRate = m.framerate;
+  const sync::FootHeights feet = sync::computeFootHeights(*in.body, m);
+  out.imuLeftFoot = {feet.times, feet.left};
+  out.imuRightFoot = {feet.times, feet.right};
+}
+
 }  // namespace
 
 SequenceExtras loadSequenceExtras(const Sequence& seq, JobContext& job) {
@@ -67,6 +80,13 @@ SequenceExtras loadSequenceExtras(const Sequence& seq, JobContext& job) {
     job.reportProgress(0.7, "foot heights");
     job.throwIfCancelled();
     addFootCurves(*in, lidarTimes, out);
+    try {
+      addNpzFootCurves(*in, layout.imuNpz, out);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::exception& e) {
+      out.problems.push_back(e.what());
+    }
     for (std::size_t f = 0; f < in->performerPoints.size() && f < lidarTimes.size(); ++f) {
       out.performerPoints.times.push_back(lidarTimes[f]);
       out.performerPoints.values.push_back(static_cast<double>(in->performerPoints[f].size()));

@@ -28,6 +28,9 @@ struct SequenceExtras {
   int imuFrames = 0;
   double imuRate = 100.0;
   TimeCurve leftFoot, rightFoot;      // metres, world z, from the labels' IMU motion
+  // The same from the mocap npz at its own rate (100 Hz), on the IMU stream's clock (map
+  // with the IMU clock model); empty without an npz.
+  TimeCurve imuLeftFoot, imuRightFoot;
   TimeCurve performerPoints;          // points per LiDAR frame
   std::vector<std::string> problems;  // parts that could not be read, and why
 };

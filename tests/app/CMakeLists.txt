@@ -17,3 +17,10 @@ target_link_libraries(test_review_panes PRIVATE s4d_app s4d_testsupport Qt6::Tes
 add_test(NAME test_review_panes COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
          XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_review_panes>)
 set_tests_properties(test_review_panes PROPERTIES LABELS "gui;app" TIMEOUT 600)
+
+add_executable(test_eval_export test_eval_export.cpp)
+set_target_properties(test_eval_export PROPERTIES AUTOMOC ON)
+target_link_libraries(test_eval_export PRIVATE s4d_app s4d_testsupport Qt6::Test)
+add_test(NAME test_eval_export COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
+         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_eval_export>)
+set_tests_properties(test_eval_export PROPERTIES LABELS "gui;app" TIMEOUT 600)
