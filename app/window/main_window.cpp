@@ -24,6 +24,7 @@
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
+#include "app/window/sync_controller.h"
 #include "app/window/track_edit_controller.h"
 #include "core/base/version.h"
 #include "core/project/undo_stack.h"
@@ -62,6 +63,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   new ExportController(this);      // File > Export Sequence... (Ctrl+E)
   new EvaluationController(this);  // Review > Evaluate against ground truth, Evaluation dock
   new TrackEditController(this);  // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
+  new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
   statusBar()->addPermanentWidget(frameLabel_);
