@@ -19,6 +19,7 @@
 #include "core/commands/command.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
+#include "core/sequence/sequence_layout.h"
 #include "core/sync/sequence_sync.h"
 #include "core/sync/sync_session.h"
 
@@ -152,14 +153,15 @@ int runSync(CommandContext& ctx) {
   if (args.has("video-peaks")) cli.videoPeaks = parseTimes("video-peaks", args.get("video-peaks"));
   cli.modelNpz = args.get("model");
   if (args.has("project") && args.has("apply"))
-    throw UsageError("--project and --apply are exclusive (--apply uses <seq>/<seq>.s4dproj)");
+    throw UsageError(
+        "--project and --apply are exclusive (--apply uses the sequence's own project)");
   std::unique_ptr<ProjectStore> store;
   std::unique_ptr<UndoStack> undo;
   std::unique_ptr<sync::SyncSession> session;
   if (args.has("project") || args.has("apply")) {
     store = std::make_unique<ProjectStore>(args.has("project")
                                                ? std::filesystem::path(args.get("project"))
-                                               : ProjectStore::defaultPath(sequence));
+                                               : discoverSequence(sequence).defaultProjectFile());
     undo = std::make_unique<UndoStack>(*store);
     session = std::make_unique<sync::SyncSession>(
         *store, [&undo](std::unique_ptr<Command> c) { undo->push(std::move(c)); });
@@ -219,7 +221,7 @@ void registerSyncCommand() {
        "sync SEQ [--auto] [--lidar-peaks T,...] [--video-peaks T,...] [--model NPZ] "
        "[--project FILE | --apply] [--json]\n  --auto: accept the suggested LiDAR and video peaks\n"
        "  --project FILE: use the manual peaks stored there; store the peaks and clocks "
-       "(one undo step)\n  --apply: the same with <seq>/<seq>.s4dproj",
+       "(one undo step)\n  --apply: the same with the sequence's own project (as the studio opens)",
        &runSync});
 }
 
