@@ -1,5 +1,6 @@
 #include "core/mapping/trajectory_check.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -63,8 +64,9 @@ TrajectoryCheckResult checkTrajectory(const MapInput& input, const TrajectoryChe
   VoxelAccumulator map(static_cast<float>(options.mapVoxel), origin, false, false);
   ScanRegistrar registrar(options.registration);
   int sinceRefresh = options.targetRefreshFrames;  // build the target at the first check
-  const std::size_t n = input.size();
-  for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(options.stride)) {
+  const std::size_t n =
+      options.endFrame > 0 ? std::min(options.endFrame, input.size()) : input.size();
+  for (std::size_t i = options.beginFrame; i < n; i += static_cast<std::size_t>(options.stride)) {
     job.throwIfCancelled();
     job.reportProgress(double(i) / double(n), "checking trajectory");
     FrameCheck fc;

@@ -24,10 +24,12 @@ struct TrajectoryCheckOptions {
   double translationThreshold = 0.10;  // metres: flagged above this
   double rotationThresholdDeg = 1.0;   // degrees: flagged above this
   int stride = 1;                      // check every k-th frame
+  std::size_t beginFrame = 0;          // first frame checked (it seeds the map)
+  std::size_t endFrame = 0;            // one past the last frame checked; 0 = to the end
   double scanVoxel = 0.2;              // downsampling of each checked frame
   double mapVoxel = 0.1;               // voxel of the map built so far
   double localMapRadius = 40.0;        // metres around the given pose taken as the target
-  int targetRefreshFrames = 5;         // rebuild the target after this many checked frames
+  int targetRefreshFrames = 10;        // rebuild the target after this many checked frames
   double minFitness = 0.3;             // below: the registration failed (the frame is flagged)
   RegistrationOptions registration = [] {
     RegistrationOptions r;

@@ -54,9 +54,10 @@ TEST(TrajectoryCheck, FlagsThePerturbedFramesOnly) {
   const MapInput input = openSequenceMapInput(seq);
   TrajectoryCheckOptions o;
   o.stride = 4;
+  o.endFrame = 100;  // frames 0, 4, ..., 96: enough map around both perturbed frames
   NullJobContext job;
   const TrajectoryCheckResult r = checkTrajectory(input, o, job);
-  ASSERT_EQ(r.frames.size(), (input.size() + 3) / 4);
+  ASSERT_EQ(r.frames.size(), 25u);
   std::set<std::size_t> flagged;
   double worstGood = 0;
   for (const auto& f : r.frames) {
