@@ -58,7 +58,9 @@ double nearest(const std::vector<double>& v, double t) {
 // What holds today (regression guards; the requirement itself is in checkSeed below):
 // every IMU jump within 5 ms of its true apex, every LiDAR jump found within 10 ms after
 // the waveform re-timing, the four IMU jumps matched and the IMU offset within 15 ms, the
-// video offset within 30 ms (measured: 6 to 22 ms over seeds 1-5).
+// video offset within 30 ms. Measured 2026-12-13 (seeds 1-5, 20 s, 128 beams): IMU offset
+// error -3.3/-3.7/-3.4/-5.5/-5.0 ms, IMU drift error 216/189/262/294/237 ppm; video offset
+// error 8.0/3.8/-2.3/-17.8/33.6 ms with 3/3/4/4/2 jumps matched (seed 5 fails this guard).
 void checkImuAndLidar(std::uint64_t seed) {
   const Generated g = generate(seed);
   const std::vector<double> imuTruth = g.truth["jump_apex"]["imu"];
