@@ -188,7 +188,7 @@ class EvalExportTest : public QObject {
     auto* layers = w_->sequenceView()->sceneLayers();
     QTRY_VERIFY_WITH_TIMEOUT(layers->hasAcceptedFit(), 10000);
     QCOMPARE(layers->fittedBody()->name(), QString("fitted (accepted)"));
-    const SceneLayerData* data = layers->data();
+    const app::SceneLayerData* data = layers->data();
     // A LiDAR frame inside the segment: the fitted body is the IMU body moved by the shift.
     int frame = -1;
     for (int f = 0; f < static_cast<int>(data->imu.row.size()); ++f)
