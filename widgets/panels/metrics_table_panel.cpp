@@ -21,6 +21,9 @@ MetricsTablePanel::MetricsTablePanel(QWidget* parent) : QWidget(parent) {
   table_->setHorizontalHeaderLabels(headers);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // Room for the five metrics without scrolling, even in a crowded dock area.
+  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() +
+                           6 * table_->verticalHeader()->defaultSectionSize());
   layout->addWidget(caption_);
   layout->addWidget(table_, 1);
   clear(tr("No evaluation yet: Review > Evaluate against ground truth."));
