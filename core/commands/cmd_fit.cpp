@@ -1,6 +1,7 @@
 // `--headless fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ]
 // [--method joint|icp] [--out FILE.npz] [--project FILE] [--json]`: fits the performer's
-// global translation and orientation to the LiDAR human points, segment by segment, and
+// global translation, orientation and body pose to the LiDAR human points, segment by
+// segment, and
 // reports losses, times and, when SEQ/ground_truth exists, the errors before and after.
 #include <filesystem>
 #include <ostream>
@@ -10,6 +11,7 @@
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
+#include "core/commands/fit_records.h"
 #include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/fit_options.h"
@@ -18,6 +20,7 @@
 #include "core/npz/npz.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
+#include "core/project/undo_stack.h"
 
 namespace s4d::cli {
 namespace {
@@ -26,12 +29,14 @@ namespace fs = std::filesystem;
 const char* kUsage =
     "fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ] [--method joint|icp]\n"
     "        [--out FILE.npz] [--project FILE] [--threads N] [--json]\n"
-    "  Fits the performer's global translation and orientation (body pose from the IMU) to\n"
-    "  the human points of <seq>_labels.pkl with the scene map for foot contact, k LiDAR\n"
+    "  Fits the performer's global translation, orientation and body pose (legs and spine by\n"
+    "  default, preset pose_mode) near the IMU's to the human points of <seq>_labels.pkl with the "
+    "scene map for foot contact, k LiDAR\n"
     "  frames per segment (default 100). START:END are frame indices (inclusive, default all).\n"
     "  --method icp runs the per-frame rigid ICP baseline instead. --preset reads FitOptions\n"
     "  as JSON. --out writes poses (n,72), trans (n,3), frames (n,) as npz. --project stores\n"
-    "  fit.segment, fit.result (state pending) and fit.motion per segment. With\n"
+    "  fit.segment, fit.result (state pending, input fingerprint) and fit.motion per segment\n"
+    "  (as one undoable command each). With\n"
     "  SEQ/ground_truth/smpl_gt.npz, prints G-MPJPE and MPJPE (mm) of the IMU and the fit.";
 
 struct Range {
@@ -90,6 +95,7 @@ nlohmann::json lossJson(const fit::LossTerms& l) {
           {"smooth_orient", l.smoothOrient},
           {"smooth_joints", l.smoothJoints},
           {"boundary", l.boundary},
+          {"pose_prior", l.posePrior},
           {"total", l.total()}};
 }
 
@@ -193,27 +199,13 @@ int run(CommandContext& ctx) {
   }
   if (args.has("project")) {
     ProjectStore store(args.get("project"));
-    ProjectStore::Transaction tx(store);
+    UndoStack undo(store);
+    const std::string fingerprint = fit::fitInputFingerprint(seq, &store);
     for (const auto& s : segments) {
-      const std::string key = method + "_" + std::to_string(s.first) + "_" + std::to_string(s.last);
-      store.put(
-          annotation_kinds::kSegment, key,
-          nlohmann::json{{"first", s.first}, {"last", s.last}, {"label", method + " fit"}}.dump());
-      nlohmann::json metrics = {{"seconds", s.seconds}, {"final", lossJson(s.final)}};
-      store.put(annotation_kinds::kFitResult, key,
-                nlohmann::json{{"state", "pending"}, {"metrics", metrics}}.dump());
-      nlohmann::json motion = {{"first", s.first}, {"last", s.last}, {"method", method}};
-      motion["betas"] = input.betas;
-      motion["poses"] = nlohmann::json::array();
-      motion["trans"] = nlohmann::json::array();
-      for (int f = s.first; f <= s.last; ++f) {
-        motion["poses"].push_back(poses[f - range.first]);
-        const auto& t = trans[f - range.first];
-        motion["trans"].push_back({t.x(), t.y(), t.z()});
-      }
-      store.put(annotation_kinds::kFitMotion, key, motion.dump());
+      fit::FitRecord record =
+          fit::makeFitRecord(s, poses, trans, range.first, input, method, fingerprint);
+      undo.push(fit::storeFitRecordCommand(record));
     }
-    tx.commit();
     report["project"] = args.get("project");
   }
 

@@ -1,0 +1,225 @@
+#include "core/commands/fit_records.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/base/error.h"
+#include "core/project/annotation_commands.h"
+#include "core/project/annotation_kinds.h"
+#include "core/project/macro_command.h"
+#include "core/project/project_store.h"
+#include "core/sequence/sequence_layout.h"
+
+namespace s4d::fit {
+namespace {
+
+using nlohmann::json;
+
+json lossJson(const LossTerms& l) {
+  return {{"mesh_to_points", l.meshToPoints},
+          {"contact", l.contact},
+          {"foot_slide", l.footSlide},
+          {"prior", l.prior},
+          {"prior_velocity", l.priorVelocity},
+          {"smooth_trans", l.smoothTrans},
+          {"smooth_orient", l.smoothOrient},
+          {"smooth_joints", l.smoothJoints},
+          {"boundary", l.boundary},
+          {"pose_prior", l.posePrior},
+          {"total", l.total()}};
+}
+
+// NaN is not JSON: frames without data are null.
+json nullableArray(const std::vector<double>& v) {
+  json a = json::array();
+  for (const double x : v) a.push_back(std::isfinite(x) ? json(x) : json(nullptr));
+  return a;
+}
+
+// FNV-1a, enough to tell inputs apart (not a security hash).
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(std::string_view s) {
+    for (const unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xff) * 1099511628211ull;  // separator
+  }
+};
+
+void addFile(Fnv& f, const std::filesystem::path& p) {
+  std::error_code ec;
+  f.add(p.filename().string());
+  const auto size = std::filesystem::file_size(p, ec);
+  f.add(ec ? "missing" : std::to_string(size));
+  const auto time = std::filesystem::last_write_time(p, ec);
+  f.add(ec ? "-" : std::to_string(time.time_since_epoch().count()));
+}
+
+}  // namespace
+
+std::string fitRecordKey(const std::string& method, int first, int last) {
+  return method + "_" + std::to_string(first) + "_" + std::to_string(last);
+}
+
+FitRecord makeFitRecord(const FitResult& segment, const std::vector<SmplPose>& poses,
+                        const std::vector<Eigen::Vector3d>& trans, int motionFirst,
+                        const FitInput& input, const std::string& method,
+                        const std::string& fingerprint) {
+  FitRecord r;
+  r.method = method;
+  r.first = segment.first;
+  r.last = segment.last;
+  r.key = fitRecordKey(method, r.first, r.last);
+  r.fingerprint = fingerprint;
+  const int a = r.first - motionFirst, b = r.last - motionFirst;
+  if (a < 0 || b >= static_cast<int>(poses.size()) || poses.size() != trans.size())
+    throw InvalidArgument("fit record: the segment lies outside the fitted motion");
+  r.poses.assign(poses.begin() + a, poses.begin() + b + 1);
+  r.trans.assign(trans.begin() + a, trans.begin() + b + 1);
+  r.betas = input.betas;
+  r.frameDataRms = segment.frameDataRms;
+  r.frameDataRmsImu = segment.frameDataRmsImu;
+  r.seconds = segment.seconds;
+  r.iterations = segment.iterations;
+  r.initial = segment.initial;
+  r.final = segment.final;
+  return r;
+}
+
+std::unique_ptr<Command> storeFitRecordCommand(const FitRecord& r) {
+  json metrics = {{"seconds", r.seconds},
+                  {"iterations", r.iterations},
+                  {"initial", lossJson(r.initial)},
+                  {"final", lossJson(r.final)},
+                  {"frame_data_rms", nullableArray(r.frameDataRms)},
+                  {"frame_data_rms_imu", nullableArray(r.frameDataRmsImu)}};
+  if (r.imuGlobalMpjpe) metrics["imu_g_mpjpe_mm"] = *r.imuGlobalMpjpe;
+  if (r.fitGlobalMpjpe) metrics["fit_g_mpjpe_mm"] = *r.fitGlobalMpjpe;
+  const json result = {
+      {"state", r.state}, {"method", r.method}, {"input", r.fingerprint}, {"metrics", metrics}};
+  json motion = {{"first", r.first}, {"last", r.last}, {"method", r.method}, {"betas", r.betas}};
+  motion["poses"] = json::array();
+  motion["trans"] = json::array();
+  for (std::size_t i = 0; i < r.poses.size(); ++i) {
+    motion["poses"].push_back(r.poses[i]);
+    motion["trans"].push_back({r.trans[i].x(), r.trans[i].y(), r.trans[i].z()});
+  }
+  const json segment = {{"first", r.first}, {"last", r.last}, {"label", r.method + " fit"}};
+  std::vector<std::unique_ptr<Command>> parts;
+  parts.push_back(
+      std::make_unique<SetAnnotationCommand>(annotation_kinds::kSegment, r.key, segment.dump()));
+  parts.push_back(
+      std::make_unique<SetAnnotationCommand>(annotation_kinds::kFitMotion, r.key, motion.dump()));
+  parts.push_back(
+      std::make_unique<SetAnnotationCommand>(annotation_kinds::kFitResult, r.key, result.dump()));
+  return std::make_unique<MacroCommand>(
+      "Fit frames " + std::to_string(r.first) + ".." + std::to_string(r.last), std::move(parts));
+}
+
+std::unique_ptr<Command> setFitStateCommand(ProjectStore& store, const std::string& key,
+                                            const std::string& state) {
+  if (state != "pending" && state != "accepted" && state != "rejected")
+    throw InvalidArgument("fit state must be pending, accepted or rejected");
+  const auto text = store.get(annotation_kinds::kFitResult, key);
+  if (!text) throw InvalidArgument("no fit result '" + key + "' in the project");
+  json v = json::parse(*text, nullptr, false);
+  if (!v.is_object())
+    throw FormatError(store.file().string(), "fit.result '" + key + "' is not an object");
+  v["state"] = state;
+  const std::string verb = state == "accepted"   ? "Accept"
+                           : state == "rejected" ? "Reject"
+                                                 : "Reopen";
+  return std::make_unique<SetAnnotationCommand>(annotation_kinds::kFitResult, key, v.dump(),
+                                                verb + " fit " + key);
+}
+
+std::vector<FitSummary> readFitSummaries(ProjectStore& store) {
+  const std::string file = store.file().string();
+  std::vector<FitSummary> out;
+  for (const AnnotationEntry& e : store.list(annotation_kinds::kFitResult)) {
+    const json v = json::parse(e.value, nullptr, false);
+    if (!v.is_object()) throw FormatError(file, "fit.result '" + e.key + "' is not an object");
+    FitSummary s;
+    s.key = e.key;
+    try {
+      s.state = v.value("state", "pending");
+      s.method = v.value("method", "joint");
+      s.fingerprint = v.value("input", "");
+      if (const auto seg = store.get(annotation_kinds::kSegment, e.key)) {
+        const json j = json::parse(*seg);
+        s.first = j.at("first").get<int>();
+        s.last = j.at("last").get<int>();
+      }
+      const json m = v.value("metrics", json::object());
+      s.seconds = m.value("seconds", 0.0);
+      if (m.contains("final")) s.finalLoss = m["final"].value("total", 0.0);
+      if (m.contains("initial")) s.initialLoss = m["initial"].value("total", 0.0);
+      if (m.contains("imu_g_mpjpe_mm")) s.imuGlobalMpjpe = m["imu_g_mpjpe_mm"].get<double>();
+      if (m.contains("fit_g_mpjpe_mm")) s.fitGlobalMpjpe = m["fit_g_mpjpe_mm"].get<double>();
+      for (const auto& [name, out] : {std::pair{"frame_data_rms", &s.frameDataRms},
+                                      std::pair{"frame_data_rms_imu", &s.frameDataRmsImu}})
+        if (m.contains(name))
+          for (const auto& x : m[name])
+            out->push_back(x.is_number() ? x.get<double>() : std::nan(""));
+    } catch (const json::exception& ex) {
+      throw FormatError(file, "fit.result '" + e.key + "': " + ex.what());
+    }
+    out.push_back(std::move(s));
+  }
+  std::sort(out.begin(), out.end(), [](const FitSummary& a, const FitSummary& b) {
+    return a.first != b.first ? a.first < b.first : a.key < b.key;
+  });
+  return out;
+}
+
+std::optional<FitRecord> readFitMotion(ProjectStore& store, const std::string& key) {
+  const auto text = store.get(annotation_kinds::kFitMotion, key);
+  if (!text) return std::nullopt;
+  const std::string file = store.file().string();
+  FitRecord r;
+  r.key = key;
+  try {
+    const json m = json::parse(*text);
+    r.first = m.at("first").get<int>();
+    r.last = m.at("last").get<int>();
+    r.method = m.value("method", "joint");
+    const auto& poses = m.at("poses");
+    const auto& trans = m.at("trans");
+    if (poses.size() != trans.size() || static_cast<int>(poses.size()) != r.last - r.first + 1)
+      throw FormatError(file, "fit.motion '" + key + "' does not have one pose per frame");
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      r.poses.push_back(poses[i].get<SmplPose>());
+      const auto t = trans[i].get<std::array<double, 3>>();
+      r.trans.emplace_back(t[0], t[1], t[2]);
+    }
+    if (m.contains("betas")) r.betas = m["betas"].get<std::array<double, 10>>();
+  } catch (const json::exception& ex) {
+    throw FormatError(file, "fit.motion '" + key + "': " + ex.what());
+  }
+  return r;
+}
+
+std::string fitInputFingerprint(const std::filesystem::path& sequenceDir, ProjectStore* store) {
+  Fnv f;
+  const SequenceLayout layout = discoverSequence(sequenceDir);
+  addFile(f, layout.labels);
+  addFile(f, layout.sceneMap);
+  if (store) {
+    for (const char* kind :
+         {annotation_kinds::kClockModel, annotation_kinds::kSyncPeak, annotation_kinds::kIntrinsics,
+          annotation_kinds::kExtrinsics, annotation_kinds::kImuToWorld}) {
+      f.add(kind);
+      for (const AnnotationEntry& e : store->list(kind)) f.add(e.key), f.add(e.value);
+    }
+    // Human-point edits are frame items (track 0).
+    for (const FrameItem& item : store->trackItems(annotation_kinds::kHumanPointEdit, 0))
+      f.add(std::to_string(item.frame)), f.add(item.value);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
+}
+
+}  // namespace s4d::fit
