@@ -19,6 +19,7 @@
 #include "app/window/action_registry.h"
 #include "app/window/evaluation_controller.h"
 #include "app/window/export_controller.h"
+#include "app/window/fit_controller.h"
 #include "app/window/review_panes_controller.h"
 #include "app/window/plugin_controller.h"
 #include "app/window/scene_layers_controller.h"
@@ -62,6 +63,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                                            StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
   new ExportController(this);      // File > Export Sequence... (Ctrl+E)
   new EvaluationController(this);  // Review > Evaluate against ground truth, Evaluation dock
+  new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
   new TrackEditController(this);  // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
