@@ -28,5 +28,6 @@ set_tests_properties(test_viewport_offscreen PROPERTIES ENVIRONMENT "QT_QPA_PLAT
 s4d_qtest(test_scene_layers_gl GL)
 s4d_qtest(test_scene_layers_playhead)
 s4d_qtest(test_timeline_lanes)
+s4d_qtest(test_fit_controller)
 s4d_qtest(test_track_editor)
 s4d_qtest(test_sync_controller)
