@@ -110,7 +110,9 @@ std::unique_ptr<Command> performerChild(std::optional<int> id, const std::string
 }
 
 std::string plural(int n, const char* what) {
-  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+  const std::string word(what);
+  const char* suffix = n == 1 ? "" : (word.back() == 'x' ? "es" : "s");  // boxes
+  return std::to_string(n) + " " + word + suffix;
 }
 
 // Wraps an edit result: refused edits pass their explanation on.
