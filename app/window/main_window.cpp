@@ -64,7 +64,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   new ExportController(this);      // File > Export Sequence... (Ctrl+E)
   new EvaluationController(this);  // Review > Evaluate against ground truth, Evaluation dock
   new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
-  new TrackEditController(this);  // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
+  new TrackEditController(this);   // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
