@@ -66,6 +66,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
   new TrackEditController(this);   // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
+  // The review docks share one tab group beside the plots: stacked, their minimum heights
+  // made the window taller than a laptop screen and pushed the timeline off it.
+  if (auto* plots = findChild<QDockWidget*>("plotDock")) {
+    for (const char* name : {"fitDock", "evaluationDock", "tracksDock", "syncDock"})
+      if (auto* d = findChild<QDockWidget*>(name)) tabifyDockWidget(plots, d);
+    plots->raise();
+  }
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
   frameLabel_ = new QLabel(this);
   statusBar()->addPermanentWidget(frameLabel_);
