@@ -51,6 +51,24 @@ void readTracks(ExportInputs& in) {
         d.box = {j["box"][0].get<double>(), j["box"][1].get<double>(), j["box"][2].get<double>(),
                  j["box"][3].get<double>()};
         d.score = j.value("conf", 1.0);
+        if (const auto kp = j.find("keypoints"); kp != j.end()) {
+          const std::string what = "track.box of track " + std::to_string(track) + " frame " +
+                                   std::to_string(item.frame);
+          if (!kp->is_array() || kp->size() != static_cast<std::size_t>(kCocoJointCount))
+            throw FormatError(file, what + ": keypoints must be 17 x [x, y, conf]");
+          for (int k = 0; k < kCocoJointCount; ++k) {
+            const auto& p = (*kp)[static_cast<std::size_t>(k)];
+            const bool ok = p.is_array() && p.size() == 3 && p[0].is_number() &&
+                            p[1].is_number() && p[2].is_number() &&
+                            std::isfinite(p[0].get<double>()) &&
+                            std::isfinite(p[1].get<double>()) && std::isfinite(p[2].get<double>());
+            if (!ok) throw FormatError(file, what + ": keypoint " + std::to_string(k) +
+                                                 " is not 3 finite numbers");
+            d.keypoints[static_cast<std::size_t>(k)] = {p[0].get<double>(), p[1].get<double>(),
+                                                        p[2].get<double>()};
+          }
+          d.hasKeypoints = true;
+        }
         in.tracks.push_back(d);
       }
     }

@@ -118,12 +118,14 @@ labels::Labels buildExportLabels(const ExportInputs& in, JobContext& job) {
     for (std::size_t j = 0; j < rf.lidarTstamps.size() && j < rf.camPose.size(); ++j) {
       if (auto pose = cameraPoseAt(in, rf.lidarTstamps[j])) rf.camPose[j] = *pose;
     }
-    if (in.performerTrack) {
+    if (in.performerTrack) {  // the performer's track replaces the file's boxes and skeletons
       std::fill(rf.bbox.begin(), rf.bbox.end(), std::nullopt);
+      std::fill(rf.skel2d.begin(), rf.skel2d.end(), std::nullopt);
       for (const Detection& d : in.tracks) {
-        if (d.trackId == *in.performerTrack && d.frame >= 0 &&
-            std::size_t(d.frame) < rf.bbox.size())
-          rf.bbox[std::size_t(d.frame)] = d.box;
+        if (d.trackId != *in.performerTrack || d.frame < 0) continue;
+        const auto f = std::size_t(d.frame);
+        if (f < rf.bbox.size()) rf.bbox[f] = d.box;
+        if (d.hasKeypoints && f < rf.skel2d.size()) rf.skel2d[f] = d.keypoints;
       }
     }
   }

@@ -135,8 +135,13 @@ struct EditedSequence {
         ak::kFitMotion, "s",
         nlohmann::json{{"first", 10}, {"last", 19}, {"poses", poses}, {"trans", trans}}.dump());
     for (int f = 0; f < 10; ++f) {
-      store.putFrameItem(ak::kTrackBox, 7, f,
-                         nlohmann::json{{"box", {10 + f, 20, 60 + f, 150}}, {"conf", 0.9}}.dump());
+      nlohmann::json box{{"box", {10 + f, 20, 60 + f, 150}}, {"conf", 0.9}};
+      if (f < 5) {  // the detector's skeleton on the first five frames
+        nlohmann::json kp = nlohmann::json::array();
+        for (int k = 0; k < 17; ++k) kp.push_back({10 + f + k, 20 + 7 * k, 0.5 + 0.01 * k});
+        box["keypoints"] = kp;
+      }
+      store.putFrameItem(ak::kTrackBox, 7, f, box.dump());
       store.putFrameItem(ak::kTrackBox, 3, f, R"({"box":[200,30,240,120],"conf":0.5})");
     }
     store.put(ak::kPerformerTrack, "performer", R"({"track":7})");
@@ -194,6 +199,18 @@ TEST(ExportLabels, ProjectEditsSegmentationAndPerformerTrackAreExported) {
       EXPECT_FALSE(b) << f;
     }
   }
+  // skel_2d from the performer's keypoints where the track has them, empty elsewhere.
+  for (int f = 0; f < 12; ++f) {
+    const auto& sk = out.rgbFrames->skel2d[f];
+    if (f < 5) {
+      ASSERT_TRUE(sk) << f;
+      EXPECT_DOUBLE_EQ((*sk)[3].x, 10 + f + 3);
+      EXPECT_DOUBLE_EQ((*sk)[3].y, 20 + 21);
+      EXPECT_DOUBLE_EQ((*sk)[16].confidence, 0.66);
+    } else {
+      EXPECT_FALSE(sk) << f;
+    }
+  }
   // Calibration of the project: RGB_info and every cam_pose use it.
   ASSERT_TRUE(out.rgbInfo);
   EXPECT_DOUBLE_EQ(out.rgbInfo->camera.fx, 300);
@@ -228,6 +245,23 @@ TEST(ExportLabels, ProjectEditsSegmentationAndPerformerTrackAreExported) {
   EXPECT_EQ(mot[1].trackId, 7);
   EXPECT_DOUBLE_EQ(mot[1].box.x2, 60);
   EXPECT_DOUBLE_EQ(mot[1].score, 0.9);
+}
+
+TEST(ExportLabels, BadStoredKeypointsAreAFormatErrorNamingTheProject) {
+  test::TempDir dir("exkp");
+  const auto seq = test::copySequence(dir.path());
+  const auto project = seq / "seq001_synth.s4dproj";
+  {
+    ProjectStore store(project);
+    store.putFrameItem(ak::kTrackBox, 2, 0, R"({"box":[1,2,30,40],"keypoints":[[1,2,0.5]]})");
+  }
+  try {
+    loadExportInputs(seq);
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(e.file(), project.string());
+    EXPECT_NE(std::string(e.what()).find("keypoints"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExportLabels, BadSegmentationIsAFormatErrorNamingTheFile) {
