@@ -58,12 +58,12 @@ void readTracks(ExportInputs& in) {
             throw FormatError(file, what + ": keypoints must be 17 x [x, y, conf]");
           for (int k = 0; k < kCocoJointCount; ++k) {
             const auto& p = (*kp)[static_cast<std::size_t>(k)];
-            const bool ok = p.is_array() && p.size() == 3 && p[0].is_number() &&
-                            p[1].is_number() && p[2].is_number() &&
-                            std::isfinite(p[0].get<double>()) &&
+            const bool ok = p.is_array() && p.size() == 3 && p[0].is_number() && p[1].is_number() &&
+                            p[2].is_number() && std::isfinite(p[0].get<double>()) &&
                             std::isfinite(p[1].get<double>()) && std::isfinite(p[2].get<double>());
-            if (!ok) throw FormatError(file, what + ": keypoint " + std::to_string(k) +
-                                                 " is not 3 finite numbers");
+            if (!ok)
+              throw FormatError(
+                  file, what + ": keypoint " + std::to_string(k) + " is not 3 finite numbers");
             d.keypoints[static_cast<std::size_t>(k)] = {p[0].get<double>(), p[1].get<double>(),
                                                         p[2].get<double>()};
           }
