@@ -60,8 +60,14 @@ bool storeValue(ScalarType type, const char* b, const char* e, std::uint8_t* out
   if (!ok) {
     double d;
     if (!parseFloat(b, e, d) || !std::isfinite(d)) return false;
-    si = static_cast<std::int64_t>(d);
-    ui = d < 0 ? 0 : static_cast<std::uint64_t>(d);
+    // A value no 64-bit integer holds is bad input (casting it would be undefined).
+    if (d <= -9.2233720368547758e18 ||
+        d >= (isUnsigned ? 1.8446744073709552e19 : 9.2233720368547758e18))
+      return false;
+    if (isUnsigned)
+      ui = d < 0 ? 0 : static_cast<std::uint64_t>(d);
+    else
+      si = static_cast<std::int64_t>(d);
   }
   switch (type) {
     case ScalarType::I8:

@@ -313,6 +313,16 @@ TEST(PcdBadInput, GarbageEmptyAndBadAscii) {
   test::writeBytes(file, "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH abc\n");
   expectFormatError([&] { readPcd(file); }, file, "'abc' is not a valid number");
   expectFormatError([&] { readPcd(dir / "missing.pcd"); }, dir / "missing.pcd", "cannot open");
+  // An integer field holding a number no 64-bit integer holds (found by fuzz_pcd: the cast
+  // was undefined behaviour) is refused, like any other bad value.
+  const std::string hi = header("x y z ring", "4 4 4 2", "F F F U", "1 1 1 1", 1, 1, 1, "ascii");
+  test::writeBytes(file, hi + "1 2 3 34444444444444444444444444\n");
+  expectFormatError([&] { readPcd(file); }, file, "is not a number");
+  const std::string hs = header("x y z label", "4 4 4 8", "F F F I", "1 1 1 1", 1, 1, 1, "ascii");
+  test::writeBytes(file, hs + "1 2 3 -1e300\n");
+  expectFormatError([&] { readPcd(file); }, file, "is not a number");
+  test::writeBytes(file, hs + "1 2 3 -12.0\n");  // an integral value written as a float is fine
+  EXPECT_EQ(readPcd(file).cloud.size(), 1u);
 }
 
 TEST(Pcd, Version06HeaderWithoutViewpointAndCount) {
