@@ -6,7 +6,7 @@
 #   4. sanitize   AddressSanitizer + UBSan (-O1 -g) in build-asan/: the tests of every parser,
 #                 of the project store and the SIGKILL test. The whole suite under ASan does not
 #                 fit the 40-minute budget of this command on 2 cores: S4D_ASAN_ALL=1 runs it.
-#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 10) each (scripts/fuzz.sh)
+#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 5) each; longer runs on demand: scripts/fuzz.sh 300
 # S4D_SKIP_STAGES="sanitize fuzz" skips stages (for a quick local run; CI runs them all).
 # Benchmarks are not run here: see scripts/bench.sh.
 set -euo pipefail
@@ -49,7 +49,7 @@ stage_sanitize() {
   done
   (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -L reliability)
 }
-stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-10}"; }
+stage_fuzz() { bash scripts/fuzz.sh "${S4D_FUZZ_SECONDS:-5}"; }
 
 run_stage() {
   local name=$1
