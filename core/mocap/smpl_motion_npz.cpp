@@ -49,8 +49,8 @@ SmplMotion readSmplMotionNpz(const std::filesystem::path& path) {
     const NpyArray b = npz.read("betas");
     b.expectFinite();
     const std::vector<double> v = b.toDoubles();
-    if (v.size() != 10) throw FormatError(path.string(), "betas must hold 10 numbers");
-    std::copy_n(v.begin(), 10, m.betas.begin());
+    // AMASS-style files carry 16 shape coefficients; SMPL uses the first 10.
+    for (std::size_t i = 0; i < std::min<std::size_t>(10, v.size()); ++i) m.betas[i] = v[i];
   }
   m.framerate = 100.0;
   if (npz.contains("mocap_framerate")) {

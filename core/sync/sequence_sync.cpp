@@ -7,6 +7,7 @@
 #include "core/body/procedural_body.h"
 #include "core/formats/mot_text.h"
 #include "core/labels/labels.h"
+#include "core/mocap/bvh_to_smpl.h"
 #include "core/npz/npz.h"
 
 namespace s4d::sync {
@@ -25,40 +26,6 @@ fs::path findEnding(const fs::path& dir, const std::string& suffix) {
   }
   std::sort(hits.begin(), hits.end());
   return hits.empty() ? fs::path() : hits.front();
-}
-
-SmplMotion readImuNpz(const fs::path& path) {
-  const NpzReader npz(path);
-  for (const char* key : {"poses", "trans"})
-    if (!npz.contains(key)) throw FormatError(path.string(), std::string("no array '") + key + "'");
-  const NpyArray poses = npz.read("poses"), trans = npz.read("trans");
-  poses.expectShape({-1, 72});
-  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
-  poses.expectFinite();
-  trans.expectFinite();
-  SmplMotion m;
-  const std::vector<double> p = poses.toDoubles(), t = trans.toDoubles();
-  m.poses.resize(poses.dim(0));
-  m.trans.resize(poses.dim(0));
-  for (std::size_t k = 0; k < m.poses.size(); ++k) {
-    std::copy_n(p.begin() + 72 * k, 72, m.poses[k].begin());
-    m.trans[k] = Eigen::Vector3d(t[3 * k], t[3 * k + 1], t[3 * k + 2]);
-  }
-  if (npz.contains("betas")) {
-    const NpyArray b = npz.read("betas");
-    b.expectFinite();
-    const std::vector<double> v = b.toDoubles();
-    for (std::size_t i = 0; i < std::min<std::size_t>(10, v.size()); ++i) m.betas[i] = v[i];
-  }
-  m.framerate = 100.0;
-  if (npz.contains("mocap_framerate")) {
-    const NpyArray r = npz.read("mocap_framerate");
-    r.expectFinite();
-    if (r.count() != 1 || !(r.valueAt(0) > 0))
-      throw FormatError(path.string(), "mocap_framerate must be one positive number");
-    m.framerate = r.valueAt(0);
-  }
-  return m;
 }
 
 void finishStream(StreamSync& s, const std::vector<double>& lidarPeaks,
@@ -176,7 +143,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   if (imuPath.empty()) {
     out.imu.message = "imu: no mocap_data/*.npz";
   } else {
-    const SmplMotion motion = readImuNpz(imuPath);  // before the (slower) body model
+    const SmplMotion motion = mocap::readSmplMotionNpz(imuPath);  // before the (slower) body model
     const BodyModel model =
         o.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(o.modelNpz);
     const FootHeights feet = computeFootHeights(model, motion);
