@@ -1,0 +1,79 @@
+// The hints a raw capture gets: what is missing and which capture step makes it.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/sequence/capture_status.h"
+#include "core/sequence/sequence_layout.h"
+#include "test_support.h"
+
+namespace s4d {
+namespace {
+
+namespace fs = std::filesystem;
+
+void touch(const fs::path& p) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << "x";
+}
+
+std::vector<CaptureStep> steps(const std::vector<CaptureHint>& hints) {
+  std::vector<CaptureStep> s;
+  for (const auto& h : hints) s.push_back(h.step);
+  return s;
+}
+
+TEST(CaptureStatus, RawCaptureGetsEveryStepInPipelineOrder) {
+  test::TempDir dir("capture_status");
+  const fs::path seq = dir.path() / "seq007_raw";
+  fs::create_directories(seq / "lidar_data" / "lidar_frames_rot");
+  touch(seq / "lidar_data" / "lidar_trajectory.txt");
+  touch(seq / "rgb_data" / "seq007_raw.MP4");
+  touch(seq / "mocap_data" / "seq007_raw_second.bvh");
+  SequenceLayout l = discoverSequence(seq);
+  EXPECT_TRUE(isRawCapture(l));
+  auto hints = captureHints(l);
+  EXPECT_EQ(steps(hints),
+            (std::vector<CaptureStep>{CaptureStep::BuildSceneMap, CaptureStep::DetectPeople,
+                                      CaptureStep::ConvertBvh}));
+  for (const auto& h : hints) {
+    EXPECT_TRUE(h.runnable) << h.missing;
+    EXPECT_NE(h.remedy.find("Capture >"), std::string::npos) << h.remedy;
+  }
+
+  // What the steps write is found again, and its hint goes.
+  touch(seq / "lidar_data" / "seq007_raw_map.pcd");
+  touch(seq / "seq007_raw_detections_hog_mot.txt");
+  touch(seq / "mocap_data" / "seq007_raw_second.npz");
+  l = discoverSequence(seq);
+  EXPECT_TRUE(captureHints(l).empty());
+  EXPECT_EQ(l.sceneMap.filename(), "seq007_raw_map.pcd");
+  EXPECT_EQ(l.detectionsMot.filename(), "seq007_raw_detections_hog_mot.txt");
+  EXPECT_EQ(l.imuNpz.filename(), "seq007_raw_second.npz");
+}
+
+TEST(CaptureStatus, MissingInputsMakeStepsNotRunnable) {
+  test::TempDir dir("capture_status_inputs");
+  const fs::path seq = dir.path() / "empty_seq";
+  fs::create_directories(seq);
+  const auto hints = captureHints(discoverSequence(seq));
+  ASSERT_EQ(hints.size(), 3u);
+  for (const auto& h : hints) EXPECT_FALSE(h.runnable) << h.missing;
+  EXPECT_NE(hints[0].remedy.find("lidar_trajectory.txt"), std::string::npos);
+  EXPECT_NE(hints[1].remedy.find("video"), std::string::npos);
+  EXPECT_NE(hints[2].remedy.find("BVH"), std::string::npos);
+}
+
+TEST(CaptureStatus, LabelledSequenceNeedsNoDetectionsOrMotion) {
+  test::TempDir dir("capture_status_labels");
+  const fs::path seq = dir.path() / "seq002";
+  touch(seq / "seq002_labels.pkl");
+  touch(seq / "lidar_data" / "seq002_100frames.ply");
+  const SequenceLayout l = discoverSequence(seq);
+  EXPECT_FALSE(isRawCapture(l));
+  EXPECT_TRUE(captureHints(l).empty());
+}
+
+}  // namespace
+}  // namespace s4d
