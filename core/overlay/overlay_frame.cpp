@@ -43,11 +43,13 @@ FrameOverlay buildFrameOverlay(const OverlayInputs& in, const OverlayRequest& r)
   FrameOverlay out;
   out.videoFrame = r.videoFrame;
   out.lidarFrame = r.lidarFrame;
+  const auto& boxesByFrame = r.trackBoxes ? r.trackBoxes->byVideoFrame : in.boxesByVideoFrame;
+  const int performer = r.trackBoxes ? r.trackBoxes->performerTrack : in.performerTrack;
   if (r.layers.boxes)
-    if (const auto* boxes = at(in.boxesByVideoFrame, r.videoFrame))
+    if (const auto* boxes = at(boxesByFrame, r.videoFrame))
       for (const Detection& d : *boxes)
-        out.boxes.push_back({d.box, d.trackId, d.trackId >= 0 && d.trackId == in.performerTrack,
-                             d.score, colourOf(d.trackId)});
+        out.boxes.push_back({d.box, d.trackId, d.trackId >= 0 && d.trackId == performer, d.score,
+                             colourOf(d.trackId)});
   if (r.layers.skeletons)
     if (const auto* skeletons = at(in.skeletonsByVideoFrame, r.videoFrame))
       for (const Detection& d : *skeletons) addSkeleton(d, r.minKeypointConfidence, out);

@@ -59,6 +59,13 @@ OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& lid
 int findPerformerTrack(const std::vector<std::vector<Detection>>& boxesByFrame,
                        const std::vector<std::optional<Box2d>>& referenceBoxes);
 
+// The project's 2D tracks for the boxes layer: when a request carries them they are the only
+// boxes drawn (the sequence's detection files are not), so an edited box shows as stored.
+struct TrackBoxes {
+  std::vector<std::vector<Detection>> byVideoFrame;
+  int performerTrack = -1;
+};
+
 struct OverlayRequest {
   int videoFrame = -1;
   int lidarFrame = -1;                     // the LiDAR frame at the same master time
@@ -69,6 +76,7 @@ struct OverlayRequest {
   // camera and lidar2cam where set.
   std::optional<CameraIntrinsics> camera;
   std::optional<Eigen::Matrix4d> lidarToCamera;
+  const TrackBoxes* trackBoxes = nullptr;  // replaces the inputs' boxes where set
 };
 
 FrameOverlay buildFrameOverlay(const OverlayInputs& inputs, const OverlayRequest& request);
