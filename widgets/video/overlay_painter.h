@@ -3,6 +3,7 @@
 // caller sets the transform from image to widget coordinates.
 
 #include <QPainter>
+#include <vector>
 
 #include "core/overlay/overlay_primitives.h"
 
@@ -13,6 +14,8 @@ struct OverlayPaintOptions {
   double boxWidth = 2.0, boneWidth = 2.5, meshWidth = 1.0;  // widget pixels
   double pointSize = 2.5, keypointSize = 5.0;
   int meshAlpha = 150;  // filled mesh opacity (0..255): the picture stays visible below
+  std::vector<int> highlightedTracks;  // boxes drawn white (picked)
+  int hiddenTrack = -1;                // a box the video pane's editor draws itself
 };
 
 void paintOverlay(QPainter& painter, const overlay::FrameOverlay& overlay,
