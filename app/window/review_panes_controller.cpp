@@ -144,6 +144,12 @@ void ReviewPanesController::setLayers(const overlay::OverlayLayers& layers) {
   requestOverlay();
 }
 
+void ReviewPanesController::setTrackBoxes(std::shared_ptr<const overlay::TrackBoxes> boxes) {
+  if (!boxes && !trackBoxes_) return;
+  trackBoxes_ = std::move(boxes);
+  requestOverlay();
+}
+
 void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence) {
   if (extrasJob_) jobs_->cancel(extrasJob_);
   worker_->setHandler({});
@@ -152,6 +158,7 @@ void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence
   camera_.reset();
   lidarToCamera_ = Eigen::Matrix4d::Identity();
   acceptedFitSignature_.clear();
+  trackBoxes_.reset();  // the track editor sets the new project's
   shownVideoFrame_ = shownLidarFrame_ = -1;
   panes_->video->setOverlay(nullptr);
   plots_->clear();
@@ -199,6 +206,7 @@ void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extra
       r.layers = p.layers;
       r.camera = p.camera;
       r.lidarToCamera = p.lidarToCamera;
+      r.trackBoxes = p.trackBoxes.get();
       *out = overlay::buildFrameOverlay(*inputs, r);
     }
     QMetaObject::invokeMethod(
@@ -334,6 +342,7 @@ void ReviewPanesController::requestOverlay() {
     pending_.layers = layers_;
     pending_.camera = camera_;
     pending_.lidarToCamera = lidarToCamera_;
+    pending_.trackBoxes = trackBoxes_;
   }
   worker_->request(++requestSerial_);
 }

@@ -21,6 +21,9 @@ class QMainWindow;
 namespace s4d {
 class Sequence;
 }
+namespace s4d::overlay {
+struct TrackBoxes;
+}
 namespace s4d::ui {
 class LatestRequestWorker;
 class PlotPanel;
@@ -44,6 +47,11 @@ class ReviewPanesController : public QObject {
   void setSequence(std::shared_ptr<const Sequence> sequence);
   // The project's clocks, peaks, segments and review items (null: none). Re-read on change.
   void setProject(ProjectSession* project);
+
+  // The project's 2D tracks, drawn as the boxes layer instead of the sequence's detection
+  // files (null: the files' boxes). Set by the track editor whenever the tracks change.
+  void setTrackBoxes(std::shared_ptr<const overlay::TrackBoxes> boxes);
+  bool hasTrackBoxes() const { return trackBoxes_ != nullptr; }
 
   const overlay::OverlayLayers& layers() const { return layers_; }
   void setLayers(const overlay::OverlayLayers& layers);
@@ -72,6 +80,7 @@ class ReviewPanesController : public QObject {
     overlay::OverlayLayers layers;
     std::optional<CameraIntrinsics> camera;
     std::optional<Eigen::Matrix4d> lidarToCamera;
+    std::shared_ptr<const overlay::TrackBoxes> trackBoxes;
   };
   void createActions(QMainWindow* window);
   void onFrameChanged(int frame, double time);
@@ -91,6 +100,7 @@ class ReviewPanesController : public QObject {
   std::shared_ptr<const Sequence> sequence_;
   std::shared_ptr<const SequenceExtras> extras_;
   overlay::OverlayLayers layers_;
+  std::shared_ptr<const overlay::TrackBoxes> trackBoxes_;
   std::unique_ptr<ui::LatestRequestWorker> worker_;
   std::mutex pendingMutex_;
   Pending pending_;  // what the worker computes next (guarded)

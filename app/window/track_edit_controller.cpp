@@ -6,6 +6,7 @@
 #include <QMenuBar>
 #include <algorithm>
 #include <functional>
+#include <map>
 
 #include "app/jobs/job_runner.h"
 #include "app/project/project_session.h"
@@ -102,6 +103,12 @@ TrackEditController::TrackEditController(MainWindow* window) : QObject(window), 
        [this] { splitAtPlayhead(); }},
       {"tracks.reassign", tr("Give the first pick the second pick's ID from the playhead on"),
        "Shift+R", [this] { reassignFromPlayhead(); }},
+      {"tracks.reassignFrame",
+       tr("Give the first pick the second pick's ID on the playhead frame only"), "Ctrl+Shift+R",
+       [this] { reassignOnPlayheadFrame(); }},
+      {"tracks.drawBox",
+       tr("Draw a box for the selected track (or a new track): drag in the video (or Shift+drag)"),
+       "Alt+B", [this] { startDrawBox(); }},
       {"tracks.delete", tr("Delete the selected track (in the loop range when set)"), "Del",
        [this] { deleteSelected(); }},
       {"tracks.interpolate", tr("Interpolate the selected track's gaps (loop range or all)"),
@@ -161,8 +168,10 @@ TrackEditController::TrackEditController(MainWindow* window) : QObject(window), 
     coverage_.clear();  // the performer's points may have changed
     refresh();
   });
+  // The boxes layer may have been toggled: box editing follows it.
   connect(window->reviewPanes(), &ReviewPanesController::overlayShown, this,
-          &TrackEditController::patchOverlay);
+          &TrackEditController::updateVideoEditing);
+  connect(window->videoPane(), &ui::VideoPane::boxEdited, this, &TrackEditController::setBoxByHand);
   a->loadUserShortcuts();
 }
 
@@ -285,7 +294,8 @@ void TrackEditController::refresh() {
     setStatus(project ? tr("No tracks in the project: Ctrl+T tracks the sequence's detections.")
                       : tr("No project open."));
   pushLanes();
-  patchOverlay();
+  pushOverlayBoxes();
+  updateVideoEditing();
   emit tracksChanged();
 }
 
@@ -308,25 +318,28 @@ void TrackEditController::pushLanes() {
                                          std::move(lanes));
 }
 
-void TrackEditController::patchOverlay() {
+void TrackEditController::pushOverlayBoxes() {
+  // One owner of the overlay's boxes: the project's tracks when it holds any, else (null)
+  // the sequence's detection files, drawn by the overlay worker either way.
+  if (tracks_.boxes.empty()) return window_->reviewPanes()->setTrackBoxes(nullptr);
+  auto boxes = std::make_shared<overlay::TrackBoxes>();
+  boxes->byVideoFrame = track::boxesByFrame(tracks_.boxes);
+  boxes->performerTrack = tracks_.performer.value_or(-1);
+  window_->reviewPanes()->setTrackBoxes(std::move(boxes));
+}
+
+void TrackEditController::updateVideoEditing() {
   ui::VideoPane* video = window_->videoPane();
-  const overlay::FrameOverlay* shown = video->overlay();
-  if (patching_ || !shown || tracks_.boxes.empty() || !window_->reviewPanes()->layers().boxes)
-    return;
-  // The overlay worker draws the sequence's detection files; the project's tracks replace
-  // its boxes (one frame's worth, cheap), the picked tracks drawn white.
-  auto patched = std::make_shared<overlay::FrameOverlay>(*shown);
-  patched->boxes.clear();
-  for (const Detection& d : tracks_.boxes) {
-    if (d.frame != shown->videoFrame) continue;
-    overlay::BoxItem item{d.box, d.trackId, tracks_.performer == d.trackId, d.score,
-                          overlay::trackColour(d.trackId)};
-    if (d.trackId == firstPick_ || d.trackId == secondPick_) item.colour = {255, 255, 255};
-    patched->boxes.push_back(item);
-  }
-  patching_ = true;
-  video->setOverlay(std::move(patched));
-  patching_ = false;
+  video->setBoxEditingEnabled(window_->project() && window_->reviewPanes()->layers().boxes);
+  std::vector<int> picked;
+  for (const int id : {firstPick_, secondPick_})
+    if (id >= 0) picked.push_back(id);
+  video->setHighlightedTracks(std::move(picked));
+  const int id = selectedTrack();
+  std::map<int, Box2d> boxes;
+  for (const Detection& d : tracks_.boxes)
+    if (d.trackId == id) boxes[d.frame] = d.box;
+  video->setEditableTrack(id, id >= 0 && tracks_.performer == id, std::move(boxes));
 }
 
 bool TrackEditController::push(track::TrackCommand&& command) {
@@ -392,7 +405,7 @@ void TrackEditController::pickTrack(int id) {
       firstPick_ >= 0
           ? tr("Picked track %1, then %2: M merges %1 into %2.").arg(firstPick_).arg(secondPick_)
           : tr("Picked track %1.").arg(secondPick_));
-  patchOverlay();
+  updateVideoEditing();
 }
 
 void TrackEditController::pickAtPixel(double u, double v) {
@@ -426,6 +439,33 @@ bool TrackEditController::reassignFromPlayhead() {
     return setStatus(tr("Pick the track to change, then the track whose ID it gets.")), false;
   return push(track::reassignTrackCommand(tracks_, firstPick_, secondPick_, playheadVideoFrame(),
                                           track::ReassignScope::kFromFrameOn));
+}
+
+bool TrackEditController::reassignOnPlayheadFrame() {
+  if (firstPick_ < 0 || secondPick_ < 0)
+    return setStatus(tr("Pick the track to change, then the track whose ID it gets.")), false;
+  return push(track::reassignTrackCommand(tracks_, firstPick_, secondPick_, playheadVideoFrame(),
+                                          track::ReassignScope::kOneFrame));
+}
+
+bool TrackEditController::setBoxByHand(int trackId, int videoFrame, const Box2d& box) {
+  const bool fresh = trackId < 0;
+  const int id = fresh ? track::nextFreeTrackId(tracks_.boxes) : trackId;
+  if (!push(track::setTrackBoxCommand(tracks_, id, videoFrame, box))) return false;
+  if (fresh) pickTrack(id);
+  return true;
+}
+
+void TrackEditController::startDrawBox() {
+  if (!window_->project()) return setStatus(tr("No project open."));
+  ui::VideoPane* video = window_->videoPane();
+  updateVideoEditing();
+  if (!video->boxEditingEnabled()) return setStatus(tr("Show the boxes layer first (Alt+1)."));
+  video->setDrawMode(true);
+  setStatus(selectedTrack() >= 0
+                ? tr("Drag in the video to draw track %1's box on this frame (Esc cancels).")
+                      .arg(selectedTrack())
+                : tr("Drag in the video to draw a box for a new track (Esc cancels)."));
 }
 
 bool TrackEditController::deleteSelected() {

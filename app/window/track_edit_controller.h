@@ -8,8 +8,14 @@
 // Picking: a click in the video pane picks the track under the pixel, as does a row of the
 // dock. Two picks make a pair: merge (M) moves the first pick into the second (without a
 // pair it accepts the highlighted suggestion), reassign (Shift+R) gives the first pick the
-// second's ID from the playhead on. Frames are the video frame shown at the playhead; ranges
-// are the timeline's loop (I / O).
+// second's ID from the playhead on (Ctrl+Shift+R: on the playhead frame only). Frames are the
+// video frame shown at the playhead; ranges are the timeline's loop (I / O).
+//
+// Boxes by hand: the selected track's box is edited with the mouse in the video pane (drag
+// an edge, a corner or the inside; Shift+drag, or Alt+B then drag, draws a new box for the
+// selected track, or for a new track when none is selected); each release is one command.
+// The overlays draw the project's boxes only while it holds tracks (one owner: this
+// controller hands them to the review panes' overlay worker), else the detection files'.
 //
 // Checks (dock and the timeline's review lane): an ID twice on a frame, position jumps, the
 // performer's frames without a box (not marked outside / occluded), and frames where the
@@ -51,6 +57,10 @@ class TrackEditController : public QObject {
   bool acceptSuggestion(int row);
   bool splitAtPlayhead();
   bool reassignFromPlayhead();
+  bool reassignOnPlayheadFrame();  // the first pick's box on this frame only
+  // A box drawn or adjusted by hand (trackId -1: a new track, then picked).
+  bool setBoxByHand(int trackId, int videoFrame, const Box2d& box);
+  void startDrawBox();    // the next drag in the video pane draws a box
   bool deleteSelected();  // in the loop range when there is one, else the whole track
   bool interpolateSelected();
   bool setPerformerToSelected();
@@ -76,7 +86,8 @@ class TrackEditController : public QObject {
   void onSequenceOpened();
   void refresh();
   void pushLanes();
-  void patchOverlay();
+  void pushOverlayBoxes();
+  void updateVideoEditing();
   bool push(track::TrackCommand&& command);
   void setStatus(const QString& text);
   int lidarFrameOfVideoFrame(int videoFrame) const;
@@ -91,7 +102,6 @@ class TrackEditController : public QObject {
   std::vector<track::CoverageFrame> coverage_;       // per LiDAR frame, once per sequence
   int firstPick_ = -1, secondPick_ = -1;
   int importJob_ = 0;
-  bool patching_ = false;
   QMetaObject::Connection projectConnection_;
 };
 
