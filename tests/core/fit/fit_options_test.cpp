@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/fit/fit_options.h"
+#include "core/fit/fit_presets.h"
 #include "test_support.h"
 
 namespace s4d::fit {
@@ -89,6 +90,38 @@ TEST(FitPreset, BadPresetsNameFileAndProblem) {
   writeText(dir / "array.json", R"([1, 2])");
   expectFormatError(dir / "array.json", "object");
   EXPECT_THROW(readFitPreset(dir / "missing.json"), FormatError);
+}
+
+}  // namespace
+}  // namespace s4d::fit
+
+namespace s4d::fit {
+namespace {
+
+TEST(FitPresets, BuiltinsAreValidAndDiffer) {
+  ASSERT_EQ(builtinFitPresetNames(), (std::vector<std::string>{"default", "fast", "accurate"}));
+  for (const auto& n : builtinFitPresetNames()) EXPECT_NO_THROW(builtinFitPreset(n).check()) << n;
+  EXPECT_EQ(fitPresetJson(builtinFitPreset("default")), fitPresetJson(FitOptions{}));
+  EXPECT_LT(builtinFitPreset("fast").iterations, FitOptions{}.iterations);
+  EXPECT_EQ(builtinFitPreset("fast").poseMode, 0);
+  EXPECT_GT(builtinFitPreset("accurate").outerRounds, FitOptions{}.outerRounds);
+  EXPECT_THROW(builtinFitPreset("magic"), InvalidArgument);
+}
+
+TEST(FitPresets, ResolvePrefersAFileThenABuiltinName) {
+  test::TempDir dir("fitpresets");
+  EXPECT_EQ(fitPresetJson(resolveFitPreset("fast")), fitPresetJson(builtinFitPreset("fast")));
+  const auto file = dir.path() / "mine.json";
+  FitOptions mine;
+  mine.wContact = 3.5;
+  writeFitPreset(file, mine);
+  EXPECT_DOUBLE_EQ(resolveFitPreset(file.string()).wContact, 3.5);
+  try {
+    resolveFitPreset((dir.path() / "nope.json").string());
+    ADD_FAILURE() << "a missing preset was accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.json"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
