@@ -25,7 +25,7 @@ std::string trajectoryReviewKey(std::size_t frame) {
   return "trajcheck/" + std::to_string(frame);
 }
 
-std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& result) {
+std::unique_ptr<Command> trajectoryReviewCommand(const TrajectoryCheckResult& result) {
   std::vector<std::unique_ptr<Command>> children;
   std::size_t frames = 0;
   for (const FrameCheck& f : result.frames) {
@@ -45,10 +45,16 @@ std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& re
     children.push_back(std::make_unique<SetAnnotationCommand>(
         annotation_kinds::kTrajRefined, std::to_string(f.frame), refined.dump()));
   }
-  if (frames == 0) return 0;
-  undo.push(std::make_unique<MacroCommand>(
-      "Trajectory check: " + std::to_string(frames) + " frames to review", std::move(children)));
-  return frames;
+  if (frames == 0) return nullptr;
+  return std::make_unique<MacroCommand>(
+      "Trajectory check: " + std::to_string(frames) + " frames to review", std::move(children));
+}
+
+std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& result) {
+  auto command = trajectoryReviewCommand(result);
+  if (!command) return 0;
+  undo.push(std::move(command));
+  return result.flaggedCount();
 }
 
 }  // namespace s4d::mapping

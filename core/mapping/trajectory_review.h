@@ -3,6 +3,7 @@
 // registered poses as traj.refined proposals), all in ONE undoable step.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 
 #include "core/mapping/trajectory_check.h"
@@ -18,5 +19,8 @@ std::string trajectoryReviewKey(std::size_t frame);
 // {"frame", "problem", "state": "open"} and traj.refined (annotation_kinds.h). Returns the
 // number of frames written; nothing is pushed when none is flagged.
 std::size_t addTrajectoryReview(UndoStack& undo, const TrajectoryCheckResult& result);
+// The same macro command, unpushed (for a caller that pushes through its own session);
+// null when no frame is flagged.
+std::unique_ptr<Command> trajectoryReviewCommand(const TrajectoryCheckResult& result);
 
 }  // namespace s4d::mapping
