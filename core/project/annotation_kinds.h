@@ -43,7 +43,9 @@ inline constexpr const char* kReviewItem = "review.item";
 // key = "<lidar frame index>": the pose scan-to-map registration proposes for a frame the
 // trajectory check flagged (core/mapping): {"frame": f, "frame_id": id, "time": t,
 // "pose": [x, y, z, qx, qy, qz, qw] sensor -> world, "given": same for the trajectory's pose,
-// "translation_error": m, "rotation_error_deg": deg, "state": "proposed"|"accepted"}
+// "translation_error": m, "rotation_error_deg": deg, "state": "proposed"|"accepted"}; the
+// sensor trajectory the studio uses is lidar_trajectory.txt (never rewritten) with the
+// accepted poses in place (core/mapping/refined_trajectory.h)
 inline constexpr const char* kTrajRefined = "traj.refined";
 
 // --- frame_items table: (kind, track, frame) -> value
