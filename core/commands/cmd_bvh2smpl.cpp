@@ -10,6 +10,7 @@
 #include "core/body/body_model.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
+#include "core/commands/capture_steps.h"
 #include "core/commands/command.h"
 #include "core/formats/bvh.h"
 #include "core/mocap/bvh_to_smpl.h"
@@ -53,22 +54,22 @@ int runBvh2Smpl(CommandContext& ctx) {
     options.model = &*model;
   }
 
-  const BvhMotion bvh = readBvh(bvhPath, &ctx.job);
-  const mocap::BvhToSmplResult r =
-      mocap::convertBvhToSmpl(bvh, bvhPath.string(), options, &ctx.job);
-  mocap::writeSmplMotionNpz(out, r.motion);
+  capture::BvhConvertRequest request;
+  request.bvh = bvhPath;
+  request.out = out;
+  request.options = options;
+  request.overwrite = true;  // refused above unless --force
+  const capture::BvhConvertOutcome converted = capture::convertBvhToFile(request, ctx.job);
+  const mocap::BvhToSmplResult& r = converted.result;
 
   int mapped = 0;
   for (const int b : r.map.bvhJoint) mapped += b >= 0;
   if (args.has("json")) {
     nlohmann::json joints = nlohmann::json::object();
     for (int j = 0; j < mocap::kSmplJointCount; ++j)
-      joints[mocap::kSmplJointNames[j]] =
-          r.map.bvhJoint[j] < 0
-              ? nlohmann::json(nullptr)
-              : nlohmann::json(bvh.joints[r.map.bvhJoint[j]].endSite
-                                   ? bvh.joints[bvh.joints[r.map.bvhJoint[j]].parent].name + "/End"
-                                   : bvh.joints[r.map.bvhJoint[j]].name);
+      joints[mocap::kSmplJointNames[j]] = converted.sourceJoints[j].empty()
+                                               ? nlohmann::json(nullptr)
+                                               : nlohmann::json(converted.sourceJoints[j]);
     nlohmann::json j = {{"bvh", bvhPath.string()},
                         {"out", out.string()},
                         {"skeleton", r.map.family},

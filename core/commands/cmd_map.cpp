@@ -1,20 +1,17 @@
 // `--headless map SEQ [--voxel M] [--mesh] [--mesh-voxel M] [--out FILE] [--mesh-out FILE]
 // [--frame-stride N] [--ray-stride N] [--no-carve] [--force] [--json]`: the static scene map
 // (free-space carving removes what moves) as binary PCD, optionally its TSDF mesh as PLY.
-#include <chrono>
 #include <filesystem>
-#include <memory>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
+#include "core/commands/capture_steps.h"
 #include "core/commands/command.h"
-#include "core/mapping/map_input.h"
 #include "core/mapping/scene_map.h"
 #include "core/mapping/scene_mesh.h"
-#include "core/pointcloud/pcd.h"
 
 namespace s4d::cli {
 namespace {
@@ -33,12 +30,6 @@ const char* kUsage =
     "  TSDF (--mesh-voxel, default 0.05 m) and writes its marching-tetrahedra surface as\n"
     "  binary PLY (default SEQ/lidar_data/<seq>_mesh.ply). Existing outputs are kept unless\n"
     "  --force. Progress on stderr.";
-
-fs::path defaultOutput(const fs::path& seq, const char* suffix) {
-  std::string name = fs::weakly_canonical(seq).filename().string();
-  if (name.empty()) name = "scene";
-  return seq / "lidar_data" / (name + suffix);
-}
 
 int runMap(CommandContext& ctx) {
   ArgParser args;
@@ -62,39 +53,35 @@ int runMap(CommandContext& ctx) {
     throw UsageError(e.what());
   }
   const bool withMesh = args.has("mesh");
-  const fs::path out = args.has("out") ? fs::path(args.get("out")) : defaultOutput(seq, "_map.pcd");
+  const fs::path out = args.has("out") ? fs::path(args.get("out")) : capture::defaultMapPath(seq);
   const fs::path meshOut =
-      args.has("mesh-out") ? fs::path(args.get("mesh-out")) : defaultOutput(seq, "_mesh.ply");
+      args.has("mesh-out") ? fs::path(args.get("mesh-out")) : capture::defaultMeshPath(seq);
   if (!args.has("force")) {
     if (fs::exists(out)) throw UsageError(out.string() + " exists; pass --force to overwrite it");
     if (withMesh && fs::exists(meshOut))
       throw UsageError(meshOut.string() + " exists; pass --force to overwrite it");
   }
 
-  const auto start = std::chrono::steady_clock::now();
-  const mapping::MapInput input = mapping::openSequenceMapInput(seq);
-  std::unique_ptr<mapping::SceneMapBuilder> builder;
-  SubJobContext mapJob(ctx.job, 0.0, withMesh ? 0.6 : 1.0);
-  const mapping::SceneMapResult map = mapping::buildSceneMap(input, options, mapJob, &builder);
-  writePcd(out, map.cloud);
-  mapping::SceneMeshStats meshStats;
-  if (withMesh) {
-    SubJobContext meshJob(ctx.job, 0.6, 1.0);
-    const TriangleMesh mesh =
-        mapping::buildSceneMesh(input, *builder, meshOptions, meshJob, &meshStats);
-    mapping::writeMeshPly(meshOut, mesh);
-  }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  capture::MapBuildRequest request;
+  request.sequence = seq;
+  request.map = options;
+  request.mesh = withMesh;
+  request.meshOptions = meshOptions;
+  request.out = out;
+  request.meshOut = meshOut;
+  request.overwrite = true;  // refused above unless --force
+  const capture::MapBuildOutcome map = capture::buildSceneMapFiles(request, ctx.job);
+  const double seconds = map.seconds;
   const auto& s = map.stats;
+  const auto& meshStats = map.meshStats;
   if (args.has("json")) {
     nlohmann::json j = {{"sequence", seq.string()},
                         {"out", out.string()},
-                        {"frames", input.size()},
+                        {"frames", map.frames},
                         {"frames_used", s.framesUsed},
                         {"returns", s.returns},
                         {"rays", s.raysCast},
-                        {"points", map.cloud.size()},
+                        {"points", map.points},
                         {"voxels", s.voxels},
                         {"carved_voxels", s.carvedVoxels},
                         {"sparse_voxels", s.sparseVoxels},
@@ -112,7 +99,7 @@ int runMap(CommandContext& ctx) {
     ctx.out << j.dump(2) << "\n";
     return kExitOk;
   }
-  ctx.out << "scene map: " << map.cloud.size() << " points from " << s.framesUsed << " frames ("
+  ctx.out << "scene map: " << map.points << " points from " << s.framesUsed << " frames ("
           << s.voxels << " voxels, " << s.carvedVoxels << " carved as free space, "
           << s.sparseVoxels << " too sparse)\nwrote " << out.string() << "\n";
   if (withMesh)
