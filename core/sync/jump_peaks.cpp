@@ -79,6 +79,12 @@ std::vector<JumpPeak> detectJumpPeaks(const FootHeights& feet, const JumpPeakOpt
     PeakRefineOptions refine;
     refine.halfWindow = options.refineHalfWindow;
     j.time = refinePeakTime(feet.times, mean, top, refine);
+    if (options.flightHalfWindow > 0) {
+      FlightApexOptions flight;
+      flight.halfWindow = options.flightHalfWindow;
+      flight.curvature = options.gravity;
+      j.time = refineFlightApex(feet.times, mean, j.time, flight);
+    }
     j.leftTime = l.time;
     j.rightTime = best->time;
     j.height = 0.5 * (l.value + best->value);

@@ -22,7 +22,7 @@ struct FootHeights {
 FootHeights computeFootHeights(const BodyModel& model, const SmplMotion& motion);
 
 struct JumpPeak {
-  double time = 0;  // sub-frame apex time (parabola through the mean foot height)
+  double time = 0;  // sub-frame apex time (ballistic fit of the mean foot height)
   double leftTime = 0, rightTime = 0;  // sample times of each foot's peak
   double height = 0;                   // mean of the two feet's peak heights
   double prominence = 0;               // the smaller of the two feet's prominences
@@ -32,7 +32,11 @@ struct JumpPeakOptions {
   int maxFootLagFrames = 5;           // both feet peak within this many frames
   double maxHeightDifference = 0.05;  // metres between the two feet's peaks
   double minProminence = 0.2;         // metres, for each foot
-  double refineHalfWindow = 0.12;     // seconds of samples in the apex parabola
+  double refineHalfWindow = 0.12;     // seconds of samples in the first apex parabola
+  // Then the apex of the mean foot height as a ballistic flight (known curvature `gravity`)
+  // from the samples within this many seconds of it (refineFlightApex). 0 = off.
+  double flightHalfWindow = 0.22;
+  double gravity = 9.81;
 };
 
 // Jumps in time order. Throws InvalidArgument when the arrays differ in length.

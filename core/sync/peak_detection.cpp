@@ -137,4 +137,37 @@ double refinePeakTime(const std::vector<double>& times, const std::vector<double
   return tp;
 }
 
+double refineFlightApex(const std::vector<double>& times, const std::vector<double>& values,
+                        double guess, const FlightApexOptions& options) {
+  if (times.size() != values.size())
+    throw InvalidArgument("refineFlightApex: " + std::to_string(times.size()) + " times but " +
+                          std::to_string(values.size()) + " values");
+  if (!(options.curvature > 0) || !(options.halfWindow > 0))
+    throw InvalidArgument("refineFlightApex: curvature and halfWindow must be positive");
+  double tp = guess;
+  for (int it = 0; it < std::max(1, options.iterations); ++it) {
+    const auto first = std::lower_bound(times.begin(), times.end(), tp - options.halfWindow);
+    // Sums for the line y + c/2 x^2 = a + b x, x centred on the estimate.
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (auto t = first; t != times.end() && *t <= tp + options.halfWindow; ++t) {
+      const double v = values[static_cast<std::size_t>(t - times.begin())];
+      if (!std::isfinite(v)) continue;
+      const double x = *t - tp, y = v + 0.5 * options.curvature * x * x;
+      n += 1;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double det = n * sxx - sx * sx;
+    if (n < options.minSamples || !(det > 0)) return guess;
+    const double b = (n * sxy - sx * sy) / det;
+    const double step = b / options.curvature;
+    if (!std::isfinite(step) || std::abs(step) > options.halfWindow) return guess;
+    tp += step;
+    if (std::abs(step) < 1e-7) break;
+  }
+  return tp;
+}
+
 }  // namespace s4d::sync

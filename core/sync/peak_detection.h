@@ -43,4 +43,22 @@ struct PeakRefineOptions {
 double refinePeakTime(const std::vector<double>& times, const std::vector<double>& values,
                       std::size_t index, const PeakRefineOptions& options = {});
 
+struct FlightApexOptions {
+  // Samples within this many seconds of the current apex estimate enter the fit: inside a
+  // jump's flight (0.5 s in the generator's script, 0.3-0.6 s for people), where the height
+  // is exactly ballistic. A window centred on the estimate, not on the peak sample, keeps the
+  // samples symmetric about the apex (a lopsided window biases the time).
+  double halfWindow = 0.22;
+  double curvature = 9.81;  // the known curvature (g in metres; g / body height in the image)
+  int iterations = 4;       // re-centrings of the window
+  int minSamples = 4;       // fewer finite samples in the window: the guess is returned
+};
+
+// Apex time of a ballistic flight near `guess` by least squares of
+// h(t) = h0 - curvature/2 (t - tp)^2 with the known curvature (a line in h + c/2 x^2), the
+// window re-centred on each new estimate. NaN values are gaps. Returns `guess` when the
+// window holds too few samples or the estimate leaves the window.
+double refineFlightApex(const std::vector<double>& times, const std::vector<double>& values,
+                        double guess, const FlightApexOptions& options = {});
+
 }  // namespace s4d::sync

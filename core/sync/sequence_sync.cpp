@@ -1,10 +1,13 @@
 #include "core/sync/sequence_sync.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "core/base/error.h"
 #include "core/body/procedural_body.h"
+#include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
 #include "core/labels/labels.h"
 #include "core/mocap/bvh_to_smpl.h"
@@ -44,15 +47,21 @@ struct JumpTiming {
   double imuTime = 0, lidarTime = 0;
 };
 
-// Moves each matched LiDAR suggestion to the time where the LiDAR foot signal best matches
-// the IMU jump's waveform, and refits the IMU clock.
-void retimeLidarPeaks(SequenceSync& out, const Waveform& imuWave, const Waveform& lidarWave,
-                      const SequenceSyncOptions& o, std::map<std::size_t, JumpTiming>& jumps) {
+// The LiDAR jumps the IMU confirmed (matched pairs). With `retime`, each matched LiDAR
+// suggestion first moves to the time where the LiDAR foot signal best matches the IMU jump's
+// waveform (only those that fit are kept), and the IMU clock is refitted.
+void confirmLidarPeaks(SequenceSync& out, const Waveform& imuWave, const Waveform& lidarWave,
+                       const SequenceSyncOptions& o, bool retime,
+                       std::map<std::size_t, JumpTiming>& jumps) {
   StreamSync& imu = out.imu;
   if (!imu.fit) return;
   int moved = 0;
   for (std::size_t k = 0; k < imu.match.indices.size(); ++k) {
     const auto [si, mi] = imu.match.indices[k];
+    if (!retime) {
+      jumps[mi] = {imu.peaks[si], out.lidarPeaks[mi]};
+      continue;
+    }
     const WaveformAlignment a =
         alignToTemplate(imuWave, imu.peaks[si], lidarWave, out.lidarPeaks[mi], o.waveform);
     if (!a.valid) continue;
@@ -84,6 +93,96 @@ void retimeVideoPeaks(StreamSync& video, const Waveform& imuWave, const Waveform
   if (moved) video.fit = fitClock(video.match.pairs, o.fit);
 }
 
+// Median horizontal position of the performer's LiDAR points within 0.3 s of master time t
+// (z = 0: the lifting only needs the vertical plane through it); nullopt without points.
+std::optional<Eigen::Vector3d> performerAnchor(const std::vector<double>& times,
+                                               const std::vector<std::vector<Eigen::Vector3f>>& pts,
+                                               double t) {
+  std::vector<double> xs, ys;
+  for (std::size_t i = 0; i < times.size() && i < pts.size(); ++i) {
+    if (std::abs(times[i] - t) > 0.3) continue;
+    for (const Eigen::Vector3f& p : pts[i]) {
+      xs.push_back(p.x());
+      ys.push_back(p.y());
+    }
+  }
+  if (xs.empty()) return std::nullopt;
+  const auto mid = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return Eigen::Vector3d(mid(xs), mid(ys), 0.0);
+}
+
+// Re-times the matched video peaks by the performer's lifted world heights (video_heights.h)
+// and refits, a few times: each fit gives better camera poses for the next.
+// Confirmed LiDAR jumps (`masterJumps`) left without a video peak (the image apex was too
+// far off to match) are then looked for where the clock puts them.
+void retimeVideoInWorld(StreamSync& video, const VideoObservations& obs, const CameraPath& camera,
+                        const std::vector<double>& lidarTimes,
+                        const std::vector<std::vector<Eigen::Vector3f>>& pts,
+                        const std::vector<double>& masterJumps, const SequenceSyncOptions& o) {
+  if (!video.fit || camera.empty()) return;
+  std::vector<std::optional<Eigen::Vector3d>> anchors;
+  for (const PeakPair& p : video.match.pairs)
+    anchors.push_back(performerAnchor(lidarTimes, pts, p.master));
+  int keypointJumps = 0, moved = 0;
+  for (int round = 0; round < o.videoWorldRounds; ++round) {
+    moved = keypointJumps = 0;
+    for (std::size_t k = 0; k < video.match.pairs.size(); ++k) {
+      if (!anchors[k]) continue;
+      const std::size_t si = video.match.indices[k].first;
+      const VideoApex a =
+          liftedVideoApex(obs, camera, video.fit->clock, *anchors[k], video.peaks[si], o.videoApex);
+      if (!a.valid) continue;
+      video.peaks[si] = a.time;
+      video.match.pairs[k].stream = a.time;
+      ++moved;
+      keypointJumps += a.fromKeypoints ? 1 : 0;
+    }
+    if (!moved) return;
+    video.fit = fitClock(video.match.pairs, o.fit);
+  }
+  int found = 0;
+  for (const double master : masterJumps) {
+    bool paired = false;
+    for (const PeakPair& p : video.match.pairs)
+      paired = paired || std::abs(p.master - master) < 0.3;
+    const auto anchor = paired ? std::nullopt : performerAnchor(lidarTimes, pts, master);
+    if (!anchor) continue;
+    const double guess = video.fit->clock.toStream(master);
+    const VideoApex a = liftedVideoApex(obs, camera, video.fit->clock, *anchor, guess, o.videoApex);
+    if (!a.valid || std::abs(video.fit->clock.toMaster(a.time) - master) > o.match.tolerance)
+      continue;
+    video.match.indices.push_back({video.peaks.size(), video.match.indices.size()});
+    video.peaks.push_back(a.time);
+    video.peakScores.push_back(0.5);
+    video.match.pairs.push_back({a.time, master});
+    ++found;
+  }
+  if (found) {
+    // Pairs in stream time order, as the fit's residuals are.
+    std::vector<std::size_t> order(video.match.pairs.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return video.match.pairs[a].stream < video.match.pairs[b].stream;
+    });
+    PeakMatch sorted = video.match;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      sorted.pairs[k] = video.match.pairs[order[k]];
+      sorted.indices[k] = video.match.indices[order[k]];
+    }
+    video.match = std::move(sorted);
+    video.fit = fitClock(video.match.pairs, o.fit);
+    video.fit->notes.push_back(std::to_string(found) +
+                               " video peaks found by world heights where the clock put a "
+                               "confirmed LiDAR jump");
+  }
+  video.fit->notes.push_back(std::to_string(moved) + " video peaks timed by world heights (" +
+                             std::to_string(keypointJumps) + " from keypoints, the rest from " +
+                             "box bottoms)");
+}
+
 }  // namespace
 
 SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions& o,
@@ -105,22 +204,24 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   stage(0.2, "LiDAR jump suggestions");
   // LiDAR: the master clock.
   Waveform lidarWave;
-  if (!o.lidarPeaks.empty()) {
-    out.lidarPeaks = o.lidarPeaks;
-    out.lidarScores.assign(o.lidarPeaks.size(), 1.0);
-  } else {
-    const auto& traj = L.firstPerson.lidarTraj;
-    std::vector<double> times(traj.size());
-    for (std::size_t i = 0; i < traj.size(); ++i) times[i] = traj[i][8];
+  const auto& traj = L.firstPerson.lidarTraj;
+  std::vector<double> times(traj.size());
+  for (std::size_t i = 0; i < traj.size(); ++i) times[i] = traj[i][8];
+  std::vector<std::vector<Eigen::Vector3f>> pts(times.size());
+  {
     std::map<std::int64_t, std::size_t> indexOfId;
     for (std::size_t i = 0; i < L.frameNum.size(); ++i) indexOfId[L.frameNum[i]] = i;
-    std::vector<std::vector<Eigen::Vector3f>> pts(times.size());
     const auto& sp = L.secondPerson;
     for (std::size_t k = 0; k < sp.pointFrame.size() && k < sp.pointClouds.size(); ++k) {
       const auto it = indexOfId.find(sp.pointFrame[k]);
       if (it != indexOfId.end() && it->second < pts.size()) pts[it->second] = sp.pointClouds[k];
     }
-    lidarWave = {times, lidarFootSignal(pts, o.lidar.minPoints)};
+  }
+  if (!o.lidarPeaks.empty()) {
+    out.lidarPeaks = o.lidarPeaks;
+    out.lidarScores.assign(o.lidarPeaks.size(), 1.0);
+  } else {
+    lidarWave = {times, lidarFootSignal(pts, o.lidar.minPoints, o.lidar.footBand)};
     for (const PeakCandidate& c : lidarJumpCandidates(times, pts, o.lidar)) {
       out.lidarPeaks.push_back(c.time);
       out.lidarScores.push_back(c.score);
@@ -157,8 +258,8 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     for (std::size_t k = 0; k < feet.times.size(); ++k)
       imuWave.values.push_back(0.5 * (feet.left[k] + feet.right[k]));
     finishStream(out.imu, out.lidarPeaks, opt);
-    if (o.refineByWaveform && !lidarWave.times.empty())
-      retimeLidarPeaks(out, imuWave, lidarWave, opt, jumps);
+    confirmLidarPeaks(out, imuWave, lidarWave, opt,
+                      o.refineLidarByWaveform && !lidarWave.times.empty(), jumps);
   }
 
   stage(0.7, "video jump suggestions");
@@ -183,14 +284,14 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
           const double t = std::atof(L.rgbFrames->fileBasename[i].c_str());
           hints.push_back({static_cast<int>(std::lround(t * fps)), *L.rgbFrames->bbox[i]});
         }
-      std::vector<double> times(frames);
-      for (int j = 0; j < frames; ++j) times[j] = j / fps;
+      std::vector<double> videoTimes(frames);
+      for (int j = 0; j < frames; ++j) videoTimes[j] = j / fps;
       // A video peak is timed to about a frame: a drop must exceed one frame period.
       opt.fit.dropTolerance = std::max(opt.fit.dropTolerance, 1.0 / fps);
       VideoPeakOptions vo = o.video;
       if (vo.imageHeight == 0 && L.rgbInfo) vo.imageHeight = L.rgbInfo->camera.height;
       const std::vector<std::optional<Box2d>> boxes = performerBoxes(dets, hints, frames);
-      for (const PeakCandidate& c : videoJumpCandidates(times, boxes, vo)) {
+      for (const PeakCandidate& c : videoJumpCandidates(videoTimes, boxes, vo)) {
         out.video.peaks.push_back(c.time);
         out.video.peakScores.push_back(c.score);
       }
@@ -204,10 +305,41 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
           confirmed.push_back(jump.lidarTime);
         }
         finishStream(out.video, confirmed, opt);
-        retimeVideoPeaks(out.video, imuWave, {times, videoFootSignal(boxes, vo.imageHeight)}, opt,
-                         byConfirmed);
+        if (o.refineByWaveform)
+          retimeVideoPeaks(out.video, imuWave, {videoTimes, videoFootSignal(boxes, vo.imageHeight)},
+                           opt, byConfirmed);
       } else {
         finishStream(out.video, out.lidarPeaks, opt);
+      }
+      // Camera poses need increasing trajectory times (a real file may repeat one).
+      const bool increasing = std::adjacent_find(times.begin(), times.end(),
+                                                 std::greater_equal<double>()) == times.end();
+      if (o.videoWorldRounds > 0 && L.rgbInfo && L.rgbInfo->camera.valid() && !traj.empty() &&
+          increasing) {
+        VideoObservations obs;
+        obs.camera = L.rgbInfo->camera;
+        obs.camera.fps = fps;
+        obs.boxes = boxes;
+        const fs::path cocoPath = findEnding(dir, "_detections_coco.json");
+        if (!cocoPath.empty()) {
+          std::vector<Detection> withKeypoints;
+          for (CocoResult& r : readCocoResults(cocoPath)) {
+            r.detection.frame = static_cast<int>(r.imageId);  // image id = video frame
+            withKeypoints.push_back(r.detection);
+          }
+          obs.keypoints = performerKeypoints(boxes, withKeypoints);
+        }
+        std::vector<Eigen::Isometry3d> poses;
+        for (const auto& row : traj) {
+          Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+          p.linear() = Eigen::Quaterniond(row[7], row[4], row[5], row[6]).normalized().matrix();
+          p.translation() = Eigen::Vector3d(row[1], row[2], row[3]);
+          poses.push_back(p);
+        }
+        const CameraPath camera(times, poses, Eigen::Isometry3d(L.rgbInfo->lidarToCamera));
+        std::vector<double> confirmedJumps;
+        for (const auto& [index, jump] : jumps) confirmedJumps.push_back(jump.lidarTime);
+        retimeVideoInWorld(out.video, obs, camera, times, pts, confirmedJumps, opt);
       }
     }
   }

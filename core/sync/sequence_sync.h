@@ -14,6 +14,7 @@
 #include "core/sync/jump_peaks.h"
 #include "core/sync/peak_matching.h"
 #include "core/sync/stream_peaks.h"
+#include "core/sync/video_heights.h"
 #include "core/sync/waveform_alignment.h"
 
 namespace s4d::sync {
@@ -29,10 +30,20 @@ struct SequenceSyncOptions {
   VideoPeakOptions video;
   PeakMatchOptions match;
   ClockFitOptions fit;
-  // Re-time the suggested LiDAR and video peaks by matching each jump's whole waveform to
-  // the IMU's foot height (see waveform_alignment.h); the annotator's given times are kept.
+  // Re-time the suggested video peaks by matching each jump's whole waveform to the IMU's
+  // foot height (see waveform_alignment.h), a first step before the world heights below;
+  // the annotator's given times are kept.
   bool refineByWaveform = true;
+  // The same for the LiDAR suggestions. Off: the lowest point's flight fitted with the known
+  // g (LidarPeakOptions::flightHalfWindow) times a jump better than the waveform, whose
+  // crouch and landing differ between the ankles and the soles.
+  bool refineLidarByWaveform = false;
   WaveformAlignOptions waveform;
+  // Rounds of re-timing the matched video peaks by the performer's world heights
+  // (video_heights.h: keypoints from <seq>_detections_coco.json, else box bottoms, lifted
+  // with the LiDAR trajectory's camera poses); 0 = off.
+  int videoWorldRounds = 3;
+  VideoApexOptions videoApex;
 };
 
 struct StreamSync {

@@ -39,7 +39,8 @@ double flightCurvature(const std::vector<double>& times, const std::vector<doubl
 
 std::vector<PeakCandidate> candidates(const std::vector<double>& times,
                                       const std::vector<double>& signal, double minProminence,
-                                      double halfWindow, double curvature) {
+                                      double halfWindow, double curvature,
+                                      double flightHalfWindow) {
   PeakFindOptions find;
   find.minProminence = minProminence;
   find.minSeparation = 2 * halfWindow;
@@ -53,6 +54,12 @@ std::vector<PeakCandidate> candidates(const std::vector<double>& times,
     refine.knownCurvature = curvature;
     PeakCandidate c;
     c.time = refinePeakTime(times, signal, p.index, refine);
+    if (flightHalfWindow > 0) {
+      FlightApexOptions flight;
+      flight.halfWindow = flightHalfWindow;
+      flight.curvature = curvature;
+      c.time = refineFlightApex(times, signal, c.time, flight);
+    }
     c.prominence = p.prominence;
     // Coverage: finite samples in the window over the samples there.
     int total = 0, finite = 0;
@@ -78,14 +85,24 @@ double iou(const Box2d& a, const Box2d& b) {
 }  // namespace
 
 std::vector<double> lidarFootSignal(const std::vector<std::vector<Eigen::Vector3f>>& points,
-                                    int minPoints) {
+                                    int minPoints, double footBand) {
   std::vector<double> low(points.size(), kNaN);
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (static_cast<int>(points[i].size()) < minPoints) continue;
     float z = std::numeric_limits<float>::infinity();
     for (const Eigen::Vector3f& p : points[i])
       if (std::isfinite(p.z())) z = std::min(z, p.z());
-    if (std::isfinite(z)) low[i] = z;
+    if (!std::isfinite(z)) continue;
+    low[i] = z;
+    if (!(footBand > 0)) continue;
+    double sum = 0;
+    int n = 0;
+    for (const Eigen::Vector3f& p : points[i])
+      if (p.z() <= z + footBand) {  // NaN compares false
+        sum += p.z();
+        ++n;
+      }
+    low[i] = sum / n;
   }
   return low;
 }
@@ -115,7 +132,7 @@ std::vector<PeakCandidate> lidarJumpCandidates(
   if (times.size() != points.size())
     throw InvalidArgument("lidarJumpCandidates: " + std::to_string(times.size()) + " times but " +
                           std::to_string(points.size()) + " point sets");
-  const std::vector<double> low = lidarFootSignal(points, options.minPoints);
+  const std::vector<double> low = lidarFootSignal(points, options.minPoints, options.footBand);
   std::vector<double> high(times.size(), kNaN);
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (static_cast<int>(points[i].size()) < options.minPoints) continue;
@@ -124,11 +141,12 @@ std::vector<PeakCandidate> lidarJumpCandidates(
       if (std::isfinite(p.z())) top = std::max(top, p.z());
     if (std::isfinite(top)) high[i] = top;
   }
-  std::vector<PeakCandidate> out =
-      candidates(times, low, options.minProminence, options.halfWindow, options.gravity);
+  std::vector<PeakCandidate> out = candidates(times, low, options.minProminence, options.halfWindow,
+                                              options.gravity, options.flightHalfWindow);
   // The top of the body where the feet are hidden (occluded legs): half the score.
   const std::vector<PeakCandidate> fromTop =
-      candidates(times, high, options.minProminence, options.halfWindow, options.gravity);
+      candidates(times, high, options.minProminence, options.halfWindow, options.gravity,
+                 options.flightHalfWindow);
   for (PeakCandidate c : fromTop) {
     bool near = false;
     for (const PeakCandidate& f : out)
@@ -150,7 +168,7 @@ std::vector<PeakCandidate> videoJumpCandidates(const std::vector<double>& times,
                           std::to_string(boxes.size()) + " boxes");
   const std::vector<double> signal = videoFootSignal(boxes, options.imageHeight);
   return candidates(times, signal, options.minProminence, options.halfWindow,
-                    9.81 / options.bodyHeight);
+                    9.81 / options.bodyHeight, options.flightHalfWindow);
 }
 
 std::vector<std::optional<Box2d>> performerBoxes(const std::vector<Detection>& detections,

@@ -23,14 +23,20 @@ struct PeakCandidate {
 struct LidarPeakOptions {
   double minProminence = 0.22;  // metres
   int minPoints = 3;            // fewer performer points: the frame is a gap
-  double halfWindow = 0.16;     // seconds of frames in the apex fit
+  double halfWindow = 0.16;     // seconds of frames in the peak's first apex fit
   double gravity = 9.81;
+  // Then the apex from the frames within this many seconds of it, the window re-centred
+  // (refineFlightApex): the whole flight, symmetric about the apex. 0 = off.
+  double flightHalfWindow = 0.22;
+  double footBand = 0.10;  // metres, see lidarFootSignal
 };
 // The signals the suggestions are found in (NaN where a frame has no data): the lowest
 // performer point per LiDAR frame (metres), and the feet's height in the video in body
 // heights (minus the box bottom, or the top plus the median body height when clipped).
+// footBand > 0: the mean height of the points within footBand metres above the lowest one
+// (the soles and feet: less tied to the one beam that grazes the lowest point).
 std::vector<double> lidarFootSignal(const std::vector<std::vector<Eigen::Vector3f>>& points,
-                                    int minPoints);
+                                    int minPoints, double footBand = 0.0);
 std::vector<double> videoFootSignal(const std::vector<std::optional<Box2d>>& boxes,
                                     int imageHeight);
 
@@ -40,10 +46,11 @@ std::vector<PeakCandidate> lidarJumpCandidates(
     const LidarPeakOptions& options = {});
 
 struct VideoPeakOptions {
-  double minProminence = 0.12;  // body heights (a 0.3 m jump of a 1.75 m person is 0.17)
-  double halfWindow = 0.2;      // seconds
-  double bodyHeight = 1.75;     // metres assumed for the known curvature g / bodyHeight
-  int imageHeight = 0;          // > 0: boxes reaching the bottom row use their top instead
+  double minProminence = 0.12;    // body heights (a 0.3 m jump of a 1.75 m person is 0.17)
+  double halfWindow = 0.2;        // seconds
+  double bodyHeight = 1.75;       // metres assumed for the known curvature g / bodyHeight
+  int imageHeight = 0;            // > 0: boxes reaching the bottom row use their top instead
+  double flightHalfWindow = 0.2;  // as LidarPeakOptions::flightHalfWindow
 };
 // `times[j]` is video frame j's time; `boxes[j]` the performer's box or nullopt.
 std::vector<PeakCandidate> videoJumpCandidates(const std::vector<double>& times,

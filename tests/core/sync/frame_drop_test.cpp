@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/job.h"
+#include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
 #include "core/sync/sequence_sync.h"
 #include "core/synth/generator.h"
@@ -35,11 +36,12 @@ class FrameDrop : public ::testing::Test {
     delete dir_;
     delete truth_;
   }
-  static fs::path motFile() {
+  static fs::path fileEnding(const std::string& suffix) {
     for (const auto& e : fs::directory_iterator(dir_->path()))
-      if (e.path().filename().string().ends_with("_tracks_mot.txt")) return e.path();
+      if (e.path().filename().string().ends_with(suffix)) return e.path();
     return {};
   }
+  static fs::path motFile() { return fileEnding("_tracks_mot.txt"); }
   static test::TempDir* dir_;
   static nlohmann::json* truth_;
 };
@@ -74,8 +76,21 @@ TEST_F(FrameDrop, DroppedVideoFramesGiveAPiecewiseModel) {
     kept.push_back(r);
   }
   writeMotRecords(mot, kept);
+  // The detector's keypoints (COCO results, image id = frame) lose the same frames.
+  const fs::path coco = fileEnding("_detections_coco.json");
+  ASSERT_FALSE(coco.empty());
+  const fs::path cocoOriginal = coco.string() + ".orig";
+  fs::copy_file(coco, cocoOriginal, fs::copy_options::overwrite_existing);
+  std::vector<CocoResult> keptCoco;
+  for (CocoResult r : readCocoResults(cocoOriginal)) {
+    if (r.imageId >= first && r.imageId < first + lost) continue;
+    if (r.imageId >= first + lost) r.imageId -= lost;
+    keptCoco.push_back(r);
+  }
+  writeCocoResults(coco, keptCoco);
   const SequenceSync s = synchronizeSequence(dir_->path());
   fs::rename(original, mot);
+  fs::rename(cocoOriginal, coco);
 
   ASSERT_TRUE(s.video.fit) << s.video.message;
   const ClockFit& fit = *s.video.fit;

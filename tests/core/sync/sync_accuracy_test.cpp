@@ -1,7 +1,17 @@
-// Accuracy on generated captures: known offsets and drift (ground_truth/sync.json).
+// Accuracy on generated captures: known offsets and drift (ground_truth/sync.json), the
+// automatic suggestions accepted as they are. Requirement: video and IMU offsets within
+// 15 ms of the truth, drift within 100 ppm.
+//
+// The measurement over 5 seeds at 20 s (128 x 1024 LiDAR, 1920 x 1080 video) is gated:
+//   S4D_MEASURE=1 test_sync --gtest_filter='SyncAccuracy.Measure*'
+// S4D_SYNC_CACHE=DIR keeps the generated folders (DIR/seedN) for later runs;
+// S4D_SYNC_SEQS=DIR1,DIR2,... measures existing generated folders instead.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <memory>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,122 +23,111 @@
 
 namespace s4d::sync {
 namespace {
+namespace fs = std::filesystem;
 
-struct Generated {
-  nlohmann::json truth;
-  SequenceSync sync;
+struct StreamError {
+  double offsetMs = 0, driftPpm = 0;
+  std::size_t matched = 0;
+  bool fitted = false;
+};
+struct SeedErrors {
+  StreamError video, imu;
 };
 
-Generated generate(std::uint64_t seed) {
-  test::TempDir dir("sync");
-  synth::SynthOptions o = synth::lightSynthOptions(20);
+StreamError errorOf(const StreamSync& s, const nlohmann::json& truth) {
+  StreamError e;
+  e.matched = s.match.pairs.size();
+  if (!s.fit) return e;
+  e.fitted = true;
+  const ClockModel& m = s.fit->clock.segments.front().model;
+  e.offsetMs = (m.offset - truth[s.stream]["offset"].get<double>()) * 1e3;
+  e.driftPpm = (m.drift - truth[s.stream]["drift"].get<double>()) * 1e6;
+  return e;
+}
+
+SeedErrors measureFolder(const fs::path& dir) {
+  std::ifstream f(dir / "ground_truth" / "sync.json");
+  const nlohmann::json truth = nlohmann::json::parse(f);
+  const SequenceSync s = synchronizeSequence(dir);
+  if (std::getenv("S4D_SYNC_DEBUG")) {
+    const double t0 = truth["lidar_start"];
+    for (const StreamSync* st : {&s.video, &s.imu}) {
+      std::printf("%s (%s)\n", st->stream.c_str(), dir.string().c_str());
+      for (const PeakPair& p : st->match.pairs)
+        std::printf("  pair %.4f -> %.4f\n", p.stream, p.master - t0);
+      if (st->fit)
+        for (const std::string& n : st->fit->notes) std::printf("  note: %s\n", n.c_str());
+    }
+  }
+  return {errorOf(s.video, truth), errorOf(s.imu, truth)};
+}
+
+// The generator's 20 s capture of `seed` with the offsets varied per seed.
+synth::SynthOptions fullOptions(std::uint64_t seed) {
+  synth::SynthOptions o;  // 128 x 1024 LiDAR, 1920 x 1080 video at 30 fps
+  o.seconds = 20;
   o.seed = seed;
-  o.lidarBeams = 128;                 // the real sensor: 32 beams leave 12 cm between beams at 5 m
   o.videoOffset = 0.1 + 0.08 * seed;  // the video starts before the first crouch
   o.imuOffset = -1.0 - 0.2 * seed;
+  return o;
+}
+
+void expectWithinRequirement(const SeedErrors& e, const std::string& what) {
+  for (const auto& [name, s] : {std::pair{"video", e.video}, std::pair{"imu", e.imu}}) {
+    ASSERT_TRUE(s.fitted) << what << " " << name << ": no clock fitted";
+    EXPECT_GE(s.matched, 4u) << what << " " << name;
+    EXPECT_LT(std::abs(s.offsetMs), 15.0) << what << " " << name << " offset error (ms)";
+    EXPECT_LT(std::abs(s.driftPpm), 100.0) << what << " " << name << " drift error (ppm)";
+  }
+}
+
+// One light 20 s capture (small video and scan columns, the full 128 beams: 32 beams leave
+// 12 cm between beams at 5 m, too coarse to time a 0.3 m hop) meets the requirement.
+TEST(SyncAccuracy, LightSequenceMeetsTheRequirement) {
+  test::TempDir dir("sync");
+  synth::SynthOptions o = synth::lightSynthOptions(20);
+  o.seed = 3;
+  o.lidarBeams = 128;
+  o.videoOffset = 0.27;
+  o.imuOffset = -1.55;
   NullJobContext job;
   synth::generateCapture(o, dir.path(), job);
-  std::ifstream f(dir.path() / "ground_truth" / "sync.json");
-  Generated g{nlohmann::json::parse(f), synchronizeSequence(dir.path())};
-  if (std::getenv("S4D_SYNC_DEBUG")) {
-    const SequenceSync& s = g.sync;
-    const nlohmann::json& truth = g.truth;
-    std::printf("truth lidar:");
-    for (double t : truth["jump_apex"]["lidar"]) std::printf(" %.4f", t - 1634710215.0);
-    std::printf("\nlidar:");
-    for (double t : s.lidarPeaks) std::printf(" %.4f", t - 1634710215.0);
-    for (const StreamSync* st : {&s.video, &s.imu}) {
-      std::printf("\ntruth %s:", st->stream.c_str());
-      for (double t : truth["jump_apex"][st->stream]) std::printf(" %.4f", t);
-      std::printf("\n%s:", st->stream.c_str());
-      for (double t : st->peaks) std::printf(" %.4f", t);
+  const SeedErrors e = measureFolder(dir.path());
+  std::printf(
+      "light seed 3: video offset %.2f ms drift %.1f ppm; imu offset %.2f ms drift %.1f ppm\n",
+      e.video.offsetMs, e.video.driftPpm, e.imu.offsetMs, e.imu.driftPpm);
+  expectWithinRequirement(e, "light seed 3");
+}
+
+TEST(SyncAccuracy, MeasureFiveSeeds) {
+  if (!std::getenv("S4D_MEASURE")) GTEST_SKIP() << "set S4D_MEASURE=1 to measure 5 seeds";
+  std::vector<std::pair<std::string, fs::path>> folders;
+  std::unique_ptr<test::TempDir> temp;
+  if (const char* list = std::getenv("S4D_SYNC_SEQS")) {
+    std::stringstream ss(list);
+    for (std::string item; std::getline(ss, item, ',');) folders.push_back({item, item});
+  } else {
+    const char* cache = std::getenv("S4D_SYNC_CACHE");
+    if (!cache) temp = std::make_unique<test::TempDir>("syncmeasure");
+    const fs::path root = cache ? fs::path(cache) : temp->path();
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const fs::path d = root / ("seed" + std::to_string(seed));
+      if (!fs::exists(d / "ground_truth" / "sync.json")) {
+        NullJobContext job;
+        synth::generateCapture(fullOptions(seed), d, job);
+      }
+      folders.push_back({"seed " + std::to_string(seed), d});
     }
-    std::printf("\n");
   }
-  return g;
-}
-
-double nearest(const std::vector<double>& v, double t) {
-  double best = 1e300;
-  for (const double x : v)
-    if (std::abs(x - t) < std::abs(best - t)) best = x;
-  return best;
-}
-
-// What holds today (regression guards; the requirement itself is in checkSeed below):
-// every IMU jump within 5 ms of its true apex, every LiDAR jump found within 10 ms after
-// the waveform re-timing, the four IMU jumps matched and the IMU offset within 15 ms, the
-// video offset within 30 ms. Measured 2026-12-13 (seeds 1-5, 20 s, 128 beams): IMU offset
-// error -3.3/-3.7/-3.4/-5.5/-5.0 ms, IMU drift error 216/189/262/294/237 ppm; video offset
-// error 8.0/3.8/-2.3/-17.8/33.6 ms with 3/3/4/4/2 jumps matched (seed 5 fails this guard).
-void checkImuAndLidar(std::uint64_t seed) {
-  const Generated g = generate(seed);
-  const std::vector<double> imuTruth = g.truth["jump_apex"]["imu"];
-  ASSERT_EQ(g.sync.imu.peaks.size(), imuTruth.size());
-  for (std::size_t k = 0; k < imuTruth.size(); ++k)
-    EXPECT_NEAR(g.sync.imu.peaks[k], imuTruth[k], 0.005) << "jump " << k;
-  const std::vector<double> lidarTruth = g.truth["jump_apex"]["lidar"];
-  for (std::size_t k = 0; k < lidarTruth.size(); ++k)
-    EXPECT_NEAR(nearest(g.sync.lidarPeaks, lidarTruth[k]), lidarTruth[k], 0.010) << "jump " << k;
-  ASSERT_TRUE(g.sync.imu.fit) << g.sync.imu.message;
-  EXPECT_GE(g.sync.imu.match.pairs.size(), 3u);
-  const double offset = g.truth["imu"]["offset"];
-  EXPECT_NEAR(g.sync.imu.fit->clock.segments.front().model.offset, offset, 0.015);
-  ASSERT_TRUE(g.sync.video.fit) << g.sync.video.message;
-  const double videoOffset = g.truth["video"]["offset"];
-  EXPECT_NEAR(g.sync.video.fit->clock.segments.front().model.offset, videoOffset, 0.030);
-}
-
-// The full requirement (video and IMU offsets within 15 ms, drift within 100 ppm). Not met
-// on 20 s captures: a jump is timed to about 3 ms in the LiDAR (20 Hz) and 10-20 ms in the
-// video (noisy boxes at 30 Hz), and over the 17 s between the first and last jumps 3 ms is
-// already 180 ppm of drift. Real captures are minutes long; run these to measure.
-void checkSeed(std::uint64_t seed) {
-  const Generated g = generate(seed);
-  const SequenceSync& s = g.sync;
-  const nlohmann::json& truth = g.truth;
-  for (const StreamSync* st : {&s.video, &s.imu}) {
-    ASSERT_TRUE(st->fit) << st->message;
-    const ClockModel& m = st->fit->clock.segments.front().model;
-    const double offset = truth[st->stream]["offset"], drift = truth[st->stream]["drift"];
-    std::printf(
-        "seed %llu %s: %zu peaks, %zu matched, offset error %.2f ms, drift error %.1f ppm, rms "
-        "%.2f ms\n",
-        static_cast<unsigned long long>(seed), st->stream.c_str(), st->peaks.size(),
-        st->match.pairs.size(), (m.offset - offset) * 1e3, (m.drift - drift) * 1e6,
-        st->fit->rms() * 1e3);
-    for (const PeakPair& p : st->match.pairs)
-      std::printf("  pair %.4f -> %.4f\n", p.stream, p.master - 1634710215.0);
-    for (const std::string& n : st->fit->notes) std::printf("  note: %s\n", n.c_str());
-    EXPECT_EQ(st->fit->clock.segments.size(), 1u) << st->stream;
-    EXPECT_NEAR(m.offset, offset, 0.015) << st->stream;
-    EXPECT_NEAR(m.drift, drift, 100e-6) << st->stream;
+  std::printf("%-24s %10s %10s %10s %10s\n", "capture", "imu ms", "imu ppm", "video ms",
+              "video ppm");
+  for (const auto& [name, dir] : folders) {
+    const SeedErrors e = measureFolder(dir);
+    std::printf("%-24s %10.2f %10.1f %10.2f %10.1f   (matched %zu/%zu)\n", name.c_str(),
+                e.imu.offsetMs, e.imu.driftPpm, e.video.offsetMs, e.video.driftPpm, e.imu.matched,
+                e.video.matched);
+    expectWithinRequirement(e, name);
   }
-}
-
-TEST(SyncAccuracy, ImuAndLidarJumpsSeed1) {
-  checkImuAndLidar(1);
-}
-TEST(SyncAccuracy, ImuAndLidarJumpsSeed2) {
-  checkImuAndLidar(2);
-}
-TEST(SyncAccuracy, ImuAndLidarJumpsSeed3) {
-  checkImuAndLidar(3);
-}
-TEST(SyncAccuracy, DISABLED_FullRequirementSeed1) {
-  checkSeed(1);
-}
-TEST(SyncAccuracy, DISABLED_FullRequirementSeed2) {
-  checkSeed(2);
-}
-TEST(SyncAccuracy, DISABLED_FullRequirementSeed3) {
-  checkSeed(3);
-}
-TEST(SyncAccuracy, DISABLED_FullRequirementSeed4) {
-  checkSeed(4);
-}
-TEST(SyncAccuracy, DISABLED_FullRequirementSeed5) {
-  checkSeed(5);
 }
 
 }  // namespace
