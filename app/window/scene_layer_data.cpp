@@ -7,6 +7,7 @@
 
 #include "core/base/error.h"
 #include "core/base/log.h"
+#include "app/window/npz_imu_motion.h"
 #include "core/body/procedural_body.h"
 #include "core/labels/labels.h"
 #include "core/npz/npz.h"
@@ -139,6 +140,11 @@ SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptio
     job.reportProgress(0.1, "labels");
     attempt("labels", [&] { readLabelParts(seq, *out.bodyModel, out); });
   }
+  // A raw capture has no labels: its IMU body comes from the mocap npz.
+  if (out.bodyModel && out.imu.empty() && !seq.layout().imuNpz.empty())
+    attempt("IMU npz", [&] {
+      out.imu = npzMotionOnLidarFrames(seq.layout().imuNpz, seq.lidarTimes(), *out.bodyModel);
+    });
   if (out.bodyModel) attempt("ground truth", [&] { readTruth(seq, *out.bodyModel, out); });
   job.throwIfCancelled();
   if (options.loadSceneMap && !seq.layout().sceneMap.empty()) {
