@@ -222,7 +222,7 @@ void EvaluationController::colourTrajectory() {
       std::find_if(values.begin(), values.end(), [](double v) { return !std::isnan(v); });
   if (firstKnown == values.end()) return;
   std::fill(values.begin(), firstKnown, *firstKnown);
-  layers->performerTrajectory()->setScalars(std::move(values), tr("G-MPJPE mm"));
+  layers->setPerformerTrajectoryValues(std::move(values), tr("G-MPJPE"), tr("mm"));
   window_->viewport()->requestRender();
 }
 

@@ -272,6 +272,8 @@ void ReviewPanesController::refreshCalibration() {
   camera_ = camera;
   lidarToCamera_ = lidarToCamera;
   if (changed) requestOverlay();
+  // The 3D view's frustum uses the same calibration as the overlays.
+  view_->sceneLayers()->setCalibration(camera_, lidarToCamera_);
 }
 
 void ReviewPanesController::refreshAcceptedFit() {

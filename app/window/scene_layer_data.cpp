@@ -1,15 +1,17 @@
 #include "app/window/scene_layer_data.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <unordered_map>
 
 #include <Eigen/Geometry>
 
+#include "app/window/npz_imu_motion.h"
 #include "core/base/error.h"
 #include "core/base/log.h"
-#include "app/window/npz_imu_motion.h"
 #include "core/body/procedural_body.h"
 #include "core/labels/labels.h"
+#include "core/mapping/scene_mesh.h"
 #include "core/npz/npz.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/project/project_paths.h"
@@ -97,6 +99,20 @@ std::optional<VertexMatrix> skin(const BodyModel& model, const FrameMotion& m, i
 
 }  // namespace
 
+std::filesystem::path sceneMeshFile(const SequenceLayout& layout) {
+  namespace fs = std::filesystem;
+  const fs::path dir = layout.root / "lidar_data";
+  std::error_code ec;
+  const fs::path named = dir / (layout.name + "_mesh.ply");
+  if (fs::is_regular_file(named, ec)) return named;
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file(ec) && e.path().filename().string().ends_with("_mesh.ply"))
+      found.push_back(e.path());
+  std::sort(found.begin(), found.end());
+  return found.empty() ? fs::path() : found.front();
+}
+
 SmplMotion readGroundTruthMotion(const std::filesystem::path& path) {
   const NpzReader npz(path);
   for (const char* key : {"poses", "trans", "betas"})
@@ -158,6 +174,15 @@ SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptio
           std::make_shared<const SceneLod>(openSceneLod(seq.layout().sceneMap, lod, lodJob));
     });
   }
+  if (options.loadSceneMesh) {
+    job.throwIfCancelled();
+    attempt("scene mesh", [&] {
+      out.sceneMeshPath = sceneMeshFile(seq.layout());
+      if (!out.sceneMeshPath.empty())
+        out.sceneMesh =
+            std::make_shared<const TriangleMesh>(mapping::readMeshPly(out.sceneMeshPath));
+    });
+  }
   job.reportProgress(1.0, "done");
   return out;
 }
@@ -172,11 +197,11 @@ BodyMeshes bodiesAt(const SceneLayerData& data, int frame, const FrameMotion* fi
   return out;
 }
 
-std::optional<Eigen::Matrix4d> cameraPoseAt(const SceneLayerData& data, const Trajectory& lidar,
-                                            int frame) {
-  if (!data.intrinsics || frame < 0 || frame >= static_cast<int>(lidar.size())) return std::nullopt;
+std::optional<Eigen::Matrix4d> cameraPoseAt(const Eigen::Matrix4d& lidarToCamera,
+                                            const Trajectory& lidar, int frame) {
+  if (frame < 0 || frame >= static_cast<int>(lidar.size())) return std::nullopt;
   const Eigen::Matrix4d lidarToWorld = lidar[static_cast<std::size_t>(frame)].isometry().matrix();
-  return Eigen::Matrix4d(data.lidarToCamera * lidarToWorld.inverse());
+  return Eigen::Matrix4d(lidarToCamera * lidarToWorld.inverse());
 }
 
 }  // namespace s4d::app

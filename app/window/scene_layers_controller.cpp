@@ -16,6 +16,7 @@
 #include "widgets/layers/human_points_layer.h"
 #include "widgets/layers/point_cloud_layer.h"
 #include "widgets/layers/scene_map_layer.h"
+#include "widgets/layers/scene_mesh_layer.h"
 #include "widgets/layers/trajectory_layer.h"
 #include "widgets/panels/layer_panel.h"
 #include "widgets/viewport/viewport_picker.h"
@@ -47,9 +48,11 @@ SceneLayersController::SceneLayersController(ui::ViewportWidget* viewport, ui::L
       bodyWorker_(std::make_unique<ui::LatestRequestWorker>()) {
   vtkRenderer* r = viewport_->renderer();
   scene_ = std::make_unique<ui::SceneMapLayer>(r);
+  mesh_ = std::make_unique<ui::SceneMeshLayer>(r);
   human_ = std::make_unique<ui::HumanPointsLayer>(r);
   imuBody_ = std::make_unique<ui::BodyMeshLayer>(r, tr("IMU body"), QColor(90, 160, 255));
-  fittedBody_ = std::make_unique<ui::BodyMeshLayer>(r, tr("fitted (accepted)"), QColor(250, 170, 60));
+  fittedBody_ =
+      std::make_unique<ui::BodyMeshLayer>(r, tr("fitted (accepted)"), QColor(250, 170, 60));
   truthBody_ =
       std::make_unique<ui::BodyMeshLayer>(r, tr("Ground-truth body"), QColor(120, 220, 120));
   performerTraj_ = std::make_unique<ui::TrajectoryLayer>(r, QColor(255, 120, 200));
@@ -59,7 +62,7 @@ SceneLayersController::SceneLayersController(ui::ViewportWidget* viewport, ui::L
   for (const QString& id :
        {SceneLayerIds::scene, SceneLayerIds::lidar, SceneLayerIds::human, SceneLayerIds::imuBody,
         SceneLayerIds::fittedBody, SceneLayerIds::truthBody, SceneLayerIds::sensorTrajectory,
-        SceneLayerIds::performerTrajectory, SceneLayerIds::frustum})
+        SceneLayerIds::performerTrajectory, SceneLayerIds::frustum, SceneLayerIds::sceneMesh})
     visible_[id] = true;
   picker_ = new ui::ViewportPicker(viewport_);
   picker_->addTarget(scene_->actor(), tr("scene map"));
@@ -85,6 +88,7 @@ SceneLayersController::~SceneLayersController() {
 
 void SceneLayersController::addPanelRows() {
   panel_->addLayer(SceneLayerIds::scene, tr("Scene map"), QColor(200, 200, 200), true);
+  panel_->addLayer(SceneLayerIds::sceneMesh, tr("Scene mesh"), mesh_->colour(), true);
   panel_->addLayer(SceneLayerIds::lidar, tr("LiDAR frame"), QColor(230, 230, 230), true);
   panel_->addLayer(SceneLayerIds::human, tr("Performer points"), human_->colour(), true);
   panel_->addLayer(SceneLayerIds::imuBody, imuBody_->name(), imuBody_->colour(), true);
@@ -96,6 +100,7 @@ void SceneLayersController::addPanelRows() {
                    performerTraj_->colour(), true);
   panel_->addLayer(SceneLayerIds::frustum, tr("Camera frustum"), frustum_->colour(), true);
   panel_->setLayerAvailable(SceneLayerIds::fittedBody, false, tr("no fitted motion yet"));
+  panel_->setLayerAvailable(SceneLayerIds::sceneMesh, false, tr("no scene mesh"));
   panel_->setColourByChoices(kColourByNames, 0);
   connect(panel_, &ui::LayerPanel::visibilityToggled, this,
           &SceneLayersController::setLayerVisible);
@@ -113,7 +118,8 @@ void SceneLayersController::registerActions(ActionRegistry& registry) {
       {SceneLayerIds::truthBody, tr("Show ground-truth body")},
       {SceneLayerIds::sensorTrajectory, tr("Show LiDAR trajectory")},
       {SceneLayerIds::performerTrajectory, tr("Show performer trajectory")},
-      {SceneLayerIds::frustum, tr("Show camera frustum")}};
+      {SceneLayerIds::frustum, tr("Show camera frustum")},
+      {SceneLayerIds::sceneMesh, tr("Show scene mesh")}};
   // Default shortcuts only where no other action has them already.
   auto freeKey = [&registry](const QString& text) {
     const QKeySequence key(text);
@@ -121,8 +127,10 @@ void SceneLayersController::registerActions(ActionRegistry& registry) {
   };
   int key = 1;
   for (const auto& [id, text] : layers) {
-    QAction* a =
-        registry.add("layer." + id, text, tr("Layers"), freeKey(QString("Ctrl+Alt+%1").arg(key++)));
+    // Ctrl+Alt+1..9 in panel order; the mesh (added later) keeps the others' keys.
+    const QString shortcut =
+        id == SceneLayerIds::sceneMesh ? QString("Ctrl+Alt+M") : QString("Ctrl+Alt+%1").arg(key++);
+    QAction* a = registry.add("layer." + id, text, tr("Layers"), freeKey(shortcut));
     a->setCheckable(true);
     a->setChecked(visible_[id]);
     connect(a, &QAction::toggled, this, [this, id = id](bool on) { setLayerVisible(id, on); });
@@ -150,12 +158,15 @@ void SceneLayersController::setSequence(std::shared_ptr<const Sequence> sequence
   sequence_ = std::move(sequence);
   if (!sequence_) return;
   const qulonglong generation = ++generation_;
-  sensorTraj_->setScalars(ui::trajectorySpeeds(sequence_->lidarTrajectory()), tr("LiDAR m/s"));
+  sensorTraj_->setScalars(ui::trajectorySpeeds(sequence_->lidarTrajectory()),
+                          tr("LiDAR speed (m/s)"));
   loadJob_ = std::make_shared<CancellableJobContext>();
   loadWorker_->setHandler([this, seq = sequence_, job = loadJob_, options = options_,
                            generation](int) {
     try {
-      auto data = std::make_shared<const SceneLayerData>(loadSceneLayerData(*seq, options, *job));
+      SceneLayerData loaded = loadSceneLayerData(*seq, options, *job);
+      if (loaded.sceneMesh) loaded.sceneMeshNormals = ui::meshVertexNormals(*loaded.sceneMesh);
+      auto data = std::make_shared<const SceneLayerData>(std::move(loaded));
       QMetaObject::invokeMethod(
           this, [this, data, generation] { onDataLoaded(data, generation); }, Qt::QueuedConnection);
     } catch (const Cancelled&) {
@@ -177,9 +188,12 @@ void SceneLayersController::clear() {
   frame_ = -1;
   hasFollowAnchor_ = false;
   scene_->clear();
+  mesh_->clear();
   human_->clear();
   for (auto* body : {imuBody_.get(), fittedBody_.get(), truthBody_.get()}) body->clear();
   performerTraj_->setTrajectory({});
+  performerQuantity_.clear();
+  calibration_.reset();
   frustum_->clear();
   picker_->clearSelection();
 }
@@ -189,21 +203,31 @@ void SceneLayersController::onDataLoaded(std::shared_ptr<const SceneLayerData> d
   if (generation != generation_) return;  // a newer sequence replaced it
   data_ = std::move(data);
   scene_->setLod(data_->sceneLod);
+  try {
+    mesh_->setMesh(data_->sceneMesh, data_->sceneMeshNormals);
+  } catch (const std::exception& e) {
+    mesh_->clear();
+    emit statusMessage(tr("scene mesh %1: %2")
+                           .arg(QString::fromStdString(data_->sceneMeshPath.string()), e.what()),
+                       10000);
+  }
   if (data_->bodyModel) {
     const auto& model = *data_->bodyModel;
     for (auto* body : {imuBody_.get(), fittedBody_.get(), truthBody_.get()})
       body->setTopology(model.faces(), model.vertexCount());
   }
   performerTraj_->setTrajectory(data_->performerTrajectory);
-  performerTraj_->setScalars(ui::trajectorySpeeds(data_->performerTrajectory), tr("performer m/s"));
+  showPerformerSpeed();
   if (panel_) {
     panel_->setLayerAvailable(SceneLayerIds::scene, data_->sceneLod != nullptr, tr("no scene map"));
+    panel_->setLayerAvailable(SceneLayerIds::sceneMesh, mesh_->faceCount() > 0,
+                              tr("no lidar_data/<seq>_mesh.ply (map --mesh writes it)"));
     panel_->setLayerAvailable(SceneLayerIds::imuBody, !data_->imu.empty(),
                               tr("no IMU motion in the labels"));
     panel_->setLayerAvailable(SceneLayerIds::truthBody, !data_->truth.empty(),
                               tr("no ground_truth/smpl_gt.npz"));
-    panel_->setLayerAvailable(SceneLayerIds::frustum, data_->intrinsics.has_value(),
-                              tr("no RGB_info in the labels"));
+    panel_->setLayerAvailable(SceneLayerIds::frustum, frustumCamera().has_value(),
+                              tr("no camera calibration (RGB_info or the project's)"));
   }
   bodyWorker_->setHandler([this, data = data_, generation](int frame) {
     std::shared_ptr<const FrameMotion> fitted;
@@ -231,8 +255,12 @@ void SceneLayersController::applyFrame() {
   const auto f = static_cast<std::size_t>(frame_);
   static const std::vector<Eigen::Vector3f> kNone;
   human_->setPoints(f < data_->humanPoints.size() ? data_->humanPoints[f] : kNone, frame_);
-  if (auto pose = cameraPoseAt(*data_, sequence_->lidarTrajectory(), frame_))
-    frustum_->setCamera(*data_->intrinsics, *pose, frame_);
+  const auto& camera = frustumCamera();
+  const auto pose = camera
+                        ? cameraPoseAt(frustumLidarToCamera(), sequence_->lidarTrajectory(), frame_)
+                        : std::nullopt;
+  if (pose)
+    frustum_->setCamera(*camera, *pose, frame_);
   else
     frustum_->clear();
   const int p = f < data_->performerIndex.size() ? data_->performerIndex[f] : -1;
@@ -274,6 +302,49 @@ void SceneLayersController::setAcceptedFitMotion(std::shared_ptr<const FrameMoti
   applyFrame();
 }
 
+void SceneLayersController::setCalibration(const std::optional<CameraIntrinsics>& camera,
+                                           const Eigen::Matrix4d& lidarToCamera) {
+  calibration_.emplace(camera, lidarToCamera);
+  if (panel_ && data_)
+    panel_->setLayerAvailable(SceneLayerIds::frustum, camera.has_value(),
+                              tr("no camera calibration (RGB_info or the project's)"));
+  applyFrame();
+}
+
+const std::optional<CameraIntrinsics>& SceneLayersController::frustumCamera() const {
+  static const std::optional<CameraIntrinsics> kNone;
+  if (calibration_) return calibration_->first;
+  return data_ ? data_->intrinsics : kNone;
+}
+
+const Eigen::Matrix4d& SceneLayersController::frustumLidarToCamera() const {
+  static const Eigen::Matrix4d kIdentity = Eigen::Matrix4d::Identity();
+  if (calibration_) return calibration_->second;
+  return data_ ? data_->lidarToCamera : kIdentity;
+}
+
+void SceneLayersController::setPerformerTrajectoryValues(std::vector<double> values,
+                                                         const QString& quantity,
+                                                         const QString& unit) {
+  if (values.empty() || quantity.isEmpty()) return showPerformerSpeed();
+  performerQuantity_ = quantity;
+  performerTraj_->setScalars(std::move(values), tr("performer %1 (%2)").arg(quantity, unit));
+  if (panel_)
+    panel_->setLayerName(SceneLayerIds::performerTrajectory,
+                         tr("Performer trajectory (%1)").arg(quantity));
+  requestRender();
+}
+
+void SceneLayersController::showPerformerSpeed() {
+  performerQuantity_ = tr("speed");
+  static const Trajectory kNone;
+  const Trajectory& traj = data_ ? data_->performerTrajectory : kNone;
+  performerTraj_->setScalars(ui::trajectorySpeeds(traj), tr("performer speed (m/s)"));
+  if (panel_)
+    panel_->setLayerName(SceneLayerIds::performerTrajectory, tr("Performer trajectory (speed)"));
+  requestRender();
+}
+
 void SceneLayersController::followTo(const Eigen::Vector3d& target) {
   vtkCamera* cam = viewport_->renderer()->GetActiveCamera();
   double pos[3], focal[3];
@@ -303,6 +374,7 @@ void SceneLayersController::setFollowPerformer(bool follow) {
 void SceneLayersController::setLayerVisible(const QString& id, bool visible) {
   visible_[id] = visible;
   if (id == SceneLayerIds::scene) scene_->setVisible(visible);
+  if (id == SceneLayerIds::sceneMesh) mesh_->setVisible(visible);
   if (id == SceneLayerIds::lidar) lidar_->setVisible(visible);
   if (id == SceneLayerIds::human) human_->setVisible(visible);
   if (id == SceneLayerIds::imuBody) imuBody_->setVisible(visible);
@@ -337,6 +409,7 @@ void SceneLayersController::setLayerColour(const QString& id, const QColor& colo
     lidar_->setSolidColour(colour);
     setLidarColourBy(static_cast<int>(ColourBy::Solid));
   }
+  if (id == SceneLayerIds::sceneMesh) mesh_->setColour(colour);
   if (id == SceneLayerIds::human) human_->setColour(colour);
   if (id == SceneLayerIds::imuBody) imuBody_->setColour(colour);
   if (id == SceneLayerIds::fittedBody) fittedBody_->setColour(colour);

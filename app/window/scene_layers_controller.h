@@ -1,10 +1,10 @@
 #pragma once
 // Feeds the 3D view's layers beyond the LiDAR frame from the playhead: the scene map (LOD),
-// the performer's highlighted points, the SMPL bodies (IMU, fitted, ground truth), the
-// performer's trajectory, the camera frustum; owns the layer panel's state, the
-// follow-the-performer camera and the point picker. Sources load once per sequence on a
-// worker (loadSceneLayerData); bodies are skinned per frame on a second worker (newest frame
-// wins), so the GUI thread only copies vertices into the existing VTK arrays.
+// the scene's surface mesh (static, uploaded once), the performer's highlighted points, the SMPL
+// bodies (IMU, fitted, ground truth), the performer's trajectory, the camera frustum; owns the
+// layer panel's state, the follow-the-performer camera and the point picker. Sources load once per
+// sequence on a worker (loadSceneLayerData); bodies are skinned per frame on a second worker
+// (newest frame wins), so the GUI thread only copies vertices into the existing VTK arrays.
 
 #include <QObject>
 #include <QPointer>
@@ -13,6 +13,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "app/window/scene_layer_data.h"
 
@@ -29,6 +32,7 @@ class LayerPanel;
 class PointCloudLayer;
 class TrajectoryLayer;
 class SceneMapLayer;
+class SceneMeshLayer;
 class BodyMeshLayer;
 class HumanPointsLayer;
 class CameraFrustumLayer;
@@ -44,7 +48,8 @@ struct SceneLayerIds {
   static inline const QString scene = "scene", lidar = "lidar", human = "human",
                               imuBody = "body.imu", fittedBody = "body.fitted",
                               truthBody = "body.truth", sensorTrajectory = "traj.sensor",
-                              performerTrajectory = "traj.performer", frustum = "frustum";
+                              performerTrajectory = "traj.performer", frustum = "frustum",
+                              sceneMesh = "mesh";
 };
 
 class SceneLayersController : public QObject {
@@ -75,8 +80,24 @@ class SceneLayersController : public QObject {
   void setAcceptedFitMotion(std::shared_ptr<const FrameMotion> fitted);
   bool hasAcceptedFit() const { return fitted_ && !fitted_->empty(); }
 
+  // The calibration the frustum is drawn with: the project's calib.intrinsics /
+  // calib.extrinsics where stored, else the dataset's (the review panes pass what the video
+  // overlays use, re-read on every project change). Until called: the label file's RGB_info.
+  void setCalibration(const std::optional<CameraIntrinsics>& camera,
+                      const Eigen::Matrix4d& lidarToCamera);
+  const std::optional<CameraIntrinsics>& frustumCamera() const;
+  const Eigen::Matrix4d& frustumLidarToCamera() const;
+
+  // Colours the performer's trajectory by a per-pose value other than speed (e.g. the
+  // evaluation's error): the layer panel row and the colour bar name `quantity` and `unit`.
+  // Empty values go back to speed.
+  void setPerformerTrajectoryValues(std::vector<double> values, const QString& quantity,
+                                    const QString& unit);
+  const QString& performerTrajectoryQuantity() const { return performerQuantity_; }
+
   const SceneLayerData* data() const { return data_.get(); }
   ui::SceneMapLayer* sceneMap() const { return scene_.get(); }
+  ui::SceneMeshLayer* sceneMesh() const { return mesh_.get(); }
   ui::HumanPointsLayer* humanPoints() const { return human_.get(); }
   ui::BodyMeshLayer* imuBody() const { return imuBody_.get(); }
   ui::BodyMeshLayer* fittedBody() const { return fittedBody_.get(); }
@@ -100,6 +121,7 @@ class SceneLayersController : public QObject {
   void followTo(const Eigen::Vector3d& target);
   void addPanelRows();
   void requestRender();
+  void showPerformerSpeed();
 
   ui::ViewportWidget* viewport_;
   ui::LayerPanel* panel_;
@@ -107,6 +129,7 @@ class SceneLayersController : public QObject {
   ui::TrajectoryLayer* sensorTraj_;
   SceneLayerDataOptions options_;
   std::unique_ptr<ui::SceneMapLayer> scene_;
+  std::unique_ptr<ui::SceneMeshLayer> mesh_;
   std::unique_ptr<ui::HumanPointsLayer> human_;
   std::unique_ptr<ui::BodyMeshLayer> imuBody_, fittedBody_, truthBody_;
   std::unique_ptr<ui::TrajectoryLayer> performerTraj_;
@@ -118,6 +141,9 @@ class SceneLayersController : public QObject {
   std::shared_ptr<const SceneLayerData> data_;
   std::shared_ptr<const FrameMotion> fitted_;  // read by the body worker (guarded)
   mutable std::mutex fittedMutex_;
+  // setCalibration's camera (replaces the label file's once set).
+  std::optional<std::pair<std::optional<CameraIntrinsics>, Eigen::Matrix4d>> calibration_;
+  QString performerQuantity_;
   std::map<QString, bool> visible_;
   std::map<QString, QAction*> toggles_;
   qulonglong generation_ = 0;

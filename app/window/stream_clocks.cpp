@@ -1,11 +1,12 @@
 #include "app/window/stream_clocks.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include <limits>
 
 #include "core/labels/dataset_params.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
+#include "core/sync/sync_session.h"
 
 namespace s4d::app {
 namespace {
@@ -14,27 +15,26 @@ StreamClock fromKeys(const std::vector<double>& lidarKeys, const std::vector<dou
                      double firstLidarTime) {
   if (!lidarKeys.empty() && !streamKeys.empty() && std::isfinite(lidarKeys.front()) &&
       std::isfinite(streamKeys.front()))
-    return {{lidarKeys.front() - streamKeys.front(), 0.0}, "dataset_params"};
-  return {{firstLidarTime, 0.0}, "first LiDAR frame"};
+    return {constantClock(lidarKeys.front() - streamKeys.front()), "dataset_params"};
+  return {constantClock(firstLidarTime), "first LiDAR frame"};
 }
 
 bool readClock(ProjectStore& store, const char* key, StreamClock& out) {
   const auto text = store.get(annotation_kinds::kClockModel, key);
   if (!text) return false;
-  const auto j = nlohmann::json::parse(*text, nullptr, false);
-  if (!j.is_object() || !j.contains("offset") || !j["offset"].is_number()) return false;
-  sync::ClockModel m;
-  m.offset = j["offset"].get<double>();
-  if (j.contains("scale") && j["scale"].is_number())
-    m.drift = j["scale"].get<double>() - 1.0;
-  else if (j.contains("drift") && j["drift"].is_number())
-    m.drift = j["drift"].get<double>();
-  if (!std::isfinite(m.offset) || !std::isfinite(m.drift)) return false;
-  out = {m, "project"};
+  auto clock = sync::parseClockValue(*text);
+  if (!clock || clock->segments.empty()) return false;
+  out = {std::move(*clock), "project"};
   return true;
 }
 
 }  // namespace
+
+sync::PiecewiseClock constantClock(double offset, double drift) {
+  sync::PiecewiseClock c;
+  c.segments.push_back({-std::numeric_limits<double>::infinity(), {offset, drift}});
+  return c;
+}
 
 StreamClocks defaultStreamClocks(const labels::DatasetParams* params, double firstLidarTime) {
   static const std::vector<double> none;

@@ -1,7 +1,9 @@
 // The review panes offscreen on a generated sequence: lanes placed by the clock models
 // (dataset_params default, then the project's sync.clock), tracks/peaks/segments lanes,
 // next/previous item, loop range, draggable peaks, and the video pane, overlays and plots
-// following the playhead; a scripted scrub measures the longest event-loop stall.
+// following the playhead; a piecewise (frame-drop) clock places the video frame and the lane
+// ticks after the drop by its later segment; the 3D frustum takes the project's calibration
+// when it changes; a scripted scrub measures the longest event-loop stall.
 #include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
@@ -15,13 +17,17 @@
 #include "app/window/action_registry.h"
 #include "app/window/main_window.h"
 #include "app/window/review_panes_controller.h"
+#include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/labels/dataset_params.h"
+#include "core/project/annotation_commands.h"
+#include "core/project/macro_command.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
 #include "test_support.h"
+#include "widgets/layers/camera_frustum_layer.h"
 #include "widgets/panels/plot_panel.h"
 #include "widgets/timeline/playback_controller.h"
 #include "widgets/timeline/timeline_widget.h"
@@ -218,6 +224,98 @@ class ReviewPanesTest : public QObject {
                                  w_->videoPane()->overlay()->boxes.empty() &&
                                  w_->videoPane()->overlay()->lidarPoints.empty(),
                              10000);
+  }
+
+  // The video lost 0.3 s at its stream time 2 s (and the IMU 0.05 s at 1 s): after the drop
+  // the video pane shows the frame the later segment gives, 9 frames from the first one's.
+  void piecewiseClockPlacesFramesAfterTheDrop() {
+    openFresh("drop.s4dproj");
+    const Sequence* seq = w_->sequenceView()->sequence();
+    const auto params = labels::readDatasetParams(seq->layout().datasetParams);
+    const double fps = params.rgbInfo->camera.fps;
+    const double offset = params.lidarSync.front() - params.rgbSync.front();
+    const double imuOffset = params.lidarSync.front() - params.mocapSync.front();
+    auto clockJson = [](double first, double start, double later) {
+      return QString(R"({"offset": %1, "scale": 1.0, "reference": "lidar", "segments": [)"
+                     R"({"stream_start": null, "offset": %1, "scale": 1.0},)"
+                     R"({"stream_start": %2, "offset": %3, "scale": 1.0}]})")
+          .arg(first, 0, 'f', 6)
+          .arg(start, 0, 'f', 6)
+          .arg(later, 0, 'f', 6)
+          .toStdString();
+    };
+    // The drops start half a frame before a frame time (frame 60, IMU sample 100).
+    const double start = 59.5 / fps;
+    const double rate = *params.mocapFramerate;
+    auto& store = w_->project()->store();
+    store.put("sync.clock", "rgb", clockJson(offset, start, offset + 0.3));
+    store.put("sync.clock", "mocap", clockJson(imuOffset, 99.5 / rate, imuOffset + 0.05));
+    w_->reviewPanes()->setProject(w_->project());
+    QCOMPARE(w_->sequenceView()->streamClocks().video.model.segments.size(), std::size_t(2));
+    const auto& times = seq->lidarTimes();
+    int checkedAfterDrop = 0;
+    for (int frame : {10, 20, 80, 95, 110}) {
+      w_->playback()->setCurrentFrame(frame);
+      const double t = times[static_cast<std::size_t>(frame)];
+      const double stream = t - offset < start ? t - offset : t - offset - 0.3;
+      const double exact = stream * fps;
+      const int want = static_cast<int>(std::lround(exact));
+      const int got = w_->sequenceView()->videoFrameForCurrentTime();
+      if (std::abs(exact - std::floor(exact) - 0.5) > 0.01)
+        QVERIFY2(got == want, qPrintable(QString("frame %1: video %2, want %3 (first segment: %4)")
+                                             .arg(frame)
+                                             .arg(got)
+                                             .arg(want)
+                                             .arg(std::lround((t - offset) * fps))));
+      checkedAfterDrop += t - offset > 2.3;
+      QTRY_COMPARE_WITH_TIMEOUT(w_->videoPane()->frameIndex(), got, 10000);
+      QTRY_COMPARE_WITH_TIMEOUT(w_->reviewPanes()->overlayVideoFrame(), got, 10000);
+    }
+    QVERIFY(checkedAfterDrop >= 2);
+    // The lane ticks: video frame k at k / fps + offset before the drop, + 0.3 s after it.
+    const auto* video = lane(w_->timeline(), "video");
+    QVERIFY(video && video->instants.size() > 100);
+    const int firstAfter = 60;
+    QVERIFY(std::abs(video->instants[firstAfter - 1] - (offset + (firstAfter - 1) / fps)) < 2e-3);
+    QVERIFY(std::abs(video->instants[firstAfter] - (offset + 0.3 + firstAfter / fps)) < 2e-3);
+    const auto* imu = lane(w_->timeline(), "imu");
+    const int imuAfter = 100;
+    QVERIFY(imu && static_cast<int>(imu->instants.size()) > imuAfter);
+    QVERIFY(std::abs(imu->instants[imuAfter] - (imuOffset + 0.05 + imuAfter / rate)) < 1e-6);
+    QVERIFY(std::abs(imu->instants[imuAfter - 1] - (imuOffset + (imuAfter - 1) / rate)) < 1e-6);
+  }
+
+  // The frustum follows the project's calibration as soon as it is stored (undoably, through
+  // the session's change notification), and goes back to the dataset's on undo.
+  void frustumUsesTheProjectCalibration() {
+    openFresh("calib.s4dproj");
+    auto* layers = w_->sequenceView()->sceneLayers();
+    QTRY_VERIFY_WITH_TIMEOUT(layers->data() != nullptr, 30000);
+    const auto dataset = layers->frustumCamera();
+    QVERIFY(dataset);
+    const Eigen::Matrix4d datasetL2C = layers->frustumLidarToCamera();
+    QVERIFY((datasetL2C - w_->reviewPanes()->overlayLidarToCamera()).norm() < 1e-12);
+    Eigen::Matrix4d shifted = datasetL2C;
+    shifted(0, 3) += 0.5;
+    QString matrix;
+    for (int i = 0; i < 16; ++i)
+      matrix += QString(i ? ", %1" : "%1").arg(shifted(i / 4, i % 4), 0, 'g', 17);
+    auto macro = std::make_unique<MacroCommand>("calibrate");
+    macro->add(std::make_unique<SetAnnotationCommand>(
+        "calib.intrinsics", "camera", R"({"fx": 777.0, "fy": 778.0, "cx": 500.0, "cy": 400.0})"));
+    macro->add(std::make_unique<SetAnnotationCommand>(
+        "calib.extrinsics", "lidar2cam", "{\"matrix\": [" + matrix.toStdString() + "]}"));
+    w_->project()->push(std::move(macro));
+    QTRY_VERIFY(layers->frustumCamera() && layers->frustumCamera()->fx == 777.0);
+    QCOMPARE(layers->frustumCamera()->cy, 400.0);
+    QVERIFY((layers->frustumLidarToCamera() - shifted).norm() < 1e-12);
+    QCOMPARE(w_->reviewPanes()->overlayCamera()->fx, 777.0);
+    // The drawn frustum follows the playhead with the new calibration.
+    w_->playback()->setCurrentFrame(12);
+    QCOMPARE(layers->frustum()->frame(), 12);
+    w_->project()->undo();
+    QTRY_VERIFY(layers->frustumCamera() && layers->frustumCamera()->fx == dataset->fx);
+    QVERIFY((layers->frustumLidarToCamera() - datasetL2C).norm() < 1e-12);
   }
 
   void scrubbingStallMeasurement() {

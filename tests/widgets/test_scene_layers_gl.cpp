@@ -1,7 +1,9 @@
 // The 3D view's layers on known scenes through the OpenGL backend (xcb, under xvfb-run):
 // each layer changes the pixels where it should and toggling it off restores the background;
-// the body mesh renders at its pose; picking returns the point under the cursor, snaps to it
-// from a few pixels away and ignores points behind the surface; a real mouse click selects.
+// the body mesh renders at its pose; the scene mesh draws shaded (a tilted face darker than
+// one facing the camera), toggles, recolours and is uploaded once; picking returns the point under
+// the cursor, snaps to it from a few pixels away and ignores points behind the surface; a real
+// mouse click selects.
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
 #include <QApplication>
@@ -10,6 +12,7 @@
 #include <QSignalSpy>
 #include <QTest>
 
+#include "core/base/error.h"
 #include "core/body/lbs.h"
 #include "core/body/procedural_body.h"
 #include "core/model/point_cloud.h"
@@ -21,6 +24,7 @@
 #include "widgets/layers/camera_frustum_layer.h"
 #include "widgets/layers/human_points_layer.h"
 #include "widgets/layers/scene_map_layer.h"
+#include "widgets/layers/scene_mesh_layer.h"
 #include "widgets/layers/trajectory_layer.h"
 #include "widgets/viewport/point_picker.h"
 #include "widgets/viewport/viewport_picker.h"
@@ -178,6 +182,61 @@ class SceneLayersGlTest : public QObject {
     layer.setVisible(true);
     layer.clearFrame();
     QVERIFY(!layer.drawn());
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  void sceneMeshDrawsShadedTogglesAndUploadsOnce() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    v.lookDown(4.0);
+    auto mesh = std::make_shared<s4d::TriangleMesh>();
+    // A flat quad on z = 0 facing the camera, and one tilted 60 degrees beside it.
+    mesh->vertices = {{-1.0f, -0.5f, 0.0f}, {0.2f, -0.5f, 0.0f}, {0.2f, 0.5f, 0.0f},
+                      {-1.0f, 0.5f, 0.0f},  {0.4f, -0.5f, 0.0f}, {0.9f, -0.5f, 0.866f},
+                      {0.9f, 0.5f, 0.866f}, {0.4f, 0.5f, 0.0f}};
+    mesh->faces = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};
+    const auto normals = s4d::ui::meshVertexNormals(*mesh);
+    QCOMPARE(normals.size(), std::size_t(8));
+    for (int i = 0; i < 4; ++i) QVERIFY((normals[i] - Eigen::Vector3f(0, 0, 1)).norm() < 1e-6f);
+    QVERIFY((normals[5] - Eigen::Vector3f(-0.866f, 0, 0.5f)).norm() < 1e-3f);
+
+    s4d::ui::SceneMeshLayer layer(v.vp->renderer(), QColor(200, 100, 50));
+    QVERIFY(!layer.drawn());  // nothing to draw yet
+    layer.setMesh(mesh);
+    QCOMPARE(layer.faceCount(), std::size_t(4));
+    QCOMPARE(layer.uploads(), 1);
+    QVERIFY(layer.drawn());
+    QImage img = v.render();
+    const QPoint flatAt = imagePixel(v.vp, {-0.4, 0.0, 0.0});
+    const QPoint tiltedAt = imagePixel(v.vp, {0.65, 0.0, 0.433});
+    const QColor flat = img.pixelColor(flatAt), tilted = img.pixelColor(tiltedAt);
+    QVERIFY2(flat.red() > 150 && flat.red() > flat.green() && flat.green() > flat.blue(),
+             qPrintable(flat.name()));
+    QVERIFY2(!isBackground(tilted) && tilted.red() > tilted.blue(), qPrintable(tilted.name()));
+    QVERIFY2(flat.red() > tilted.red() + 25,
+             qPrintable(flat.name() + " vs " + tilted.name()));  // shaded, not flat colour
+    QVERIFY(isBackground(img.pixelColor(imagePixel(v.vp, {-0.4, 0.8, 0.0}))));
+    layer.setVisible(false);
+    img = v.render();
+    QVERIFY(isBackground(img.pixelColor(flatAt)));
+    QVERIFY(isBackground(img.pixelColor(tiltedAt)));
+    layer.setVisible(true);
+    layer.setColour(QColor(40, 220, 60));
+    img = v.render();
+    const QColor green = img.pixelColor(flatAt);
+    QVERIFY2(green.green() > 150 && green.red() < 100, qPrintable(green.name()));
+    QCOMPARE(layer.uploads(), 1);  // toggling, recolouring and drawing never re-upload
+    // Bad meshes are refused before anything changes.
+    auto bad = std::make_shared<s4d::TriangleMesh>(*mesh);
+    bad->faces.push_back({0, 1, 99});
+    QVERIFY_THROWS_EXCEPTION(s4d::InvalidArgument, layer.setMesh(bad));
+    QVERIFY_THROWS_EXCEPTION(s4d::InvalidArgument,
+                             layer.setMesh(mesh, std::vector<Eigen::Vector3f>(3)));
+    QCOMPARE(layer.faceCount(), std::size_t(4));
+    layer.clear();
+    QVERIFY(!layer.drawn());
+    img = v.render();
+    QVERIFY(isBackground(img.pixelColor(flatAt)));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 

@@ -1,9 +1,13 @@
 // The scene layers follow the playhead on a generated sequence, without GL (placeholder
 // view): the bodies, performer points, frustum and trajectory marker show the current LiDAR
 // frame; the ground-truth body sits on the true pelvis; toggles and the layer panel stay in
-// step; bad ground-truth files are FormatErrors naming the file.
+// step; bad ground-truth files are FormatErrors naming the file. The scene mesh `map --mesh`
+// writes loads once as its own layer (a broken one is a problem naming the file); the
+// frustum takes the calibration it is given; the performer trajectory's panel row and colour
+// bar name the value it is coloured by.
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -13,6 +17,7 @@
 #include "app/window/scene_layer_data.h"
 #include "app/window/scene_layers_controller.h"
 #include "core/base/error.h"
+#include "core/mapping/scene_mesh.h"
 #include "core/npz/npz.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/project/project_paths.h"
@@ -25,6 +30,7 @@
 #include "widgets/layers/human_points_layer.h"
 #include "widgets/layers/point_cloud_layer.h"
 #include "widgets/layers/scene_map_layer.h"
+#include "widgets/layers/scene_mesh_layer.h"
 #include "widgets/layers/trajectory_layer.h"
 #include "widgets/panels/layer_panel.h"
 #include "widgets/viewport/viewport_widget.h"
@@ -126,6 +132,94 @@ class SceneLayersPlayheadTest : public QObject {
     c.clear();
     QVERIFY(!c.data());
     QVERIFY(!c.imuBody()->drawn());
+  }
+
+  void sceneMeshCalibrationAndTrajectoryLabels() {
+    auto seq = s4d::Sequence::open(seqDir_);
+    QVERIFY(s4d::app::sceneMeshFile(seq->layout()).empty());
+    const auto meshPath = seqDir_ / "lidar_data" / (seq->layout().name + "_mesh.ply");
+    s4d::TriangleMesh mesh;
+    mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+    mesh.faces = {{0, 1, 2}, {0, 2, 3}, {0, 1, 4}};
+    s4d::mapping::writeMeshPly(meshPath, mesh);
+    QCOMPARE(s4d::app::sceneMeshFile(seq->layout()), meshPath);
+    QWidget host;
+    auto* vp = new s4d::ui::ViewportWidget(s4d::ui::ViewportWidget::Backend::Placeholder, &host);
+    auto* panel = new s4d::ui::LayerPanel(&host);
+    s4d::ui::PointCloudLayer lidar(vp->renderer(), "LiDAR frame");
+    s4d::ui::TrajectoryLayer sensor(vp->renderer(), QColor(250, 200, 60));
+    s4d::app::SceneLayerDataOptions options;
+    options.loadSceneMap = false;  // the map is the other test's
+    s4d::app::SceneLayersController c(vp, panel, &lidar, &sensor, nullptr, options);
+    QVERIFY(!panel->checkBox(SceneLayerIds::sceneMesh)->isEnabled());  // until loaded
+    c.setSequence(seq);
+    c.waitForIdle();
+    QVERIFY(c.data() && c.data()->sceneMesh);
+    QCOMPARE(c.data()->sceneMeshPath, meshPath);
+    QCOMPARE(c.data()->sceneMeshNormals.size(), std::size_t(5));
+    QCOMPARE(c.sceneMesh()->faceCount(), std::size_t(3));
+    QCOMPARE(c.sceneMesh()->vertexCount(), std::size_t(5));
+    QVERIFY(c.sceneMesh()->drawn());
+    QVERIFY(panel->checkBox(SceneLayerIds::sceneMesh)->isEnabled());
+    for (int frame : {3, 30, 60}) {
+      c.setFrame(frame);
+      c.waitForIdle();
+    }
+    QCOMPARE(c.sceneMesh()->uploads(), 1);  // static: stepping frames never re-uploads
+    panel->checkBox(SceneLayerIds::sceneMesh)->setChecked(false);
+    QVERIFY(!c.sceneMesh()->drawn());
+    c.setLayerVisible(SceneLayerIds::sceneMesh, true);
+    QVERIFY(c.sceneMesh()->drawn() && panel->checkBox(SceneLayerIds::sceneMesh)->isChecked());
+    c.setLayerColour(SceneLayerIds::sceneMesh, QColor(10, 20, 30));
+    QCOMPARE(c.sceneMesh()->colour(), QColor(10, 20, 30));
+
+    // The frustum: the label file's camera until a calibration is set, then that one.
+    c.setFrame(20);
+    QCOMPARE(c.frustum()->frame(), 20);
+    QVERIFY(c.frustumCamera());
+    s4d::CameraIntrinsics k = *c.frustumCamera();
+    k.fx = 1234;
+    Eigen::Matrix4d l2c = Eigen::Matrix4d::Identity();
+    l2c(2, 3) = 0.25;
+    c.setCalibration(k, l2c);
+    QCOMPARE(c.frustumCamera()->fx, 1234.0);
+    QVERIFY((c.frustumLidarToCamera() - l2c).norm() < 1e-12);
+    QCOMPARE(c.frustum()->frame(), 20);
+    c.setCalibration(std::nullopt, l2c);  // no camera at all: no frustum
+    QCOMPARE(c.frustum()->frame(), -1);
+    QVERIFY(!panel->checkBox(SceneLayerIds::frustum)->isEnabled());
+
+    // The performer trajectory's row and colour bar say what colours it.
+    QCOMPARE(panel->layerName(SceneLayerIds::performerTrajectory),
+             QString("Performer trajectory (speed)"));
+    QCOMPARE(QString(c.performerTrajectory()->scalarBar()->GetTitle()),
+             QString("performer speed (m/s)"));
+    std::vector<double> errors(c.performerTrajectory()->size(), 42.0);
+    errors.front() = 10;
+    c.setPerformerTrajectoryValues(errors, "G-MPJPE", "mm");
+    QCOMPARE(c.performerTrajectoryQuantity(), QString("G-MPJPE"));
+    QCOMPARE(panel->layerName(SceneLayerIds::performerTrajectory),
+             QString("Performer trajectory (G-MPJPE)"));
+    QCOMPARE(QString(c.performerTrajectory()->scalarBar()->GetTitle()),
+             QString("performer G-MPJPE (mm)"));
+    c.setPerformerTrajectoryValues({}, "G-MPJPE", "mm");  // back to speed
+    QCOMPARE(panel->layerName(SceneLayerIds::performerTrajectory),
+             QString("Performer trajectory (speed)"));
+
+    // A broken mesh file is a problem naming it; everything else still loads.
+    std::filesystem::resize_file(meshPath, 100);
+    c.setSequence(s4d::Sequence::open(seqDir_));
+    c.waitForIdle();
+    QVERIFY(c.data());
+    QVERIFY(!c.data()->sceneMesh);
+    bool named = false;
+    for (const auto& p : c.data()->problems)
+      named = named || p.find(meshPath.filename().string()) != std::string::npos;
+    QVERIFY(named);
+    QVERIFY(!c.data()->imu.empty());
+    QCOMPARE(c.sceneMesh()->faceCount(), std::size_t(0));
+    QVERIFY(!panel->checkBox(SceneLayerIds::sceneMesh)->isEnabled());
+    std::filesystem::remove(meshPath);
   }
 
   void badGroundTruthIsAFormatErrorNamingTheFile() {

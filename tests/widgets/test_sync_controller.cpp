@@ -91,7 +91,7 @@ class SyncControllerTest : public QObject {
     QVERIFY(w_->project()->store().get(annotation_kinds::kClockModel, "mocap"));
     QTRY_COMPARE(w_->sequenceView()->streamClocks().imu.source, std::string("project"));
     const double imuOffset = sync_->currentFit().mocap.fit->clock.segments[0].model.offset;
-    QCOMPARE(w_->sequenceView()->streamClocks().imu.model.offset, imuOffset);
+    QCOMPARE(w_->sequenceView()->streamClocks().imu.model.segments[0].model.offset, imuOffset);
     // Residuals of the matched peaks are listed.
     bool residualShown = false;
     for (int i = 0; i < sync_->panel()->rowCount(); ++i)

@@ -86,8 +86,8 @@ class TimelineLanesTest : public QObject {
     in.videoStreamTimes = {0.0, 1 / 30.0, 2 / 30.0};
     in.imuFrames = 5;
     in.imuRate = 100;
-    in.clocks.video.model = {100.2, 1e-3};
-    in.clocks.imu.model = {99.0, 0.0};
+    in.clocks.video.model = app::constantClock(100.2, 1e-3);
+    in.clocks.imu.model = app::constantClock(99.0);
     std::vector<std::vector<Detection>> boxes(3);
     for (int f = 0; f < 3; ++f) {
       boxes[f].push_back(Detection{f, 7, {}, 1.0});
@@ -110,6 +110,39 @@ class TimelineLanesTest : public QObject {
     QVERIFY(tracks.spans[0].highlighted);
     QCOMPARE(tracks.spans[0].begin, 100.2);
     QCOMPARE(tracks.spans[1].row, 1);
+  }
+
+  // A frame drop: the video lost 0.3 s after stream time 2 s and the IMU 0.05 s after 0.5 s;
+  // every tick after a drop is placed by the later segment, not by the first one.
+  void lanesFollowEverySegmentOfAPiecewiseClock() {
+    app::LaneInputs in;
+    in.lidarTimes = {100.0, 101.0};
+    for (int f = 0; f < 120; ++f) in.videoStreamTimes.push_back(f / 30.0);
+    in.imuFrames = 100;
+    in.imuRate = 100;
+    in.clocks.video.model = app::constantClock(100.2);
+    in.clocks.video.model.segments.push_back({2.0, {100.5, 0.0}});
+    in.clocks.imu.model = app::constantClock(99.0);
+    in.clocks.imu.model.segments.push_back({0.5, {99.05, 0.0}});
+    std::vector<std::vector<Detection>> boxes(120);
+    for (int f = 0; f < 120; ++f) boxes[f].push_back(Detection{f, 3, {}, 1.0});
+    in.boxesByVideoFrame = &boxes;
+    const auto lanes = app::buildTimelineLanes(in);
+    QCOMPARE(lanes[1].id, QString("video"));
+    QCOMPARE(lanes[1].instants[59], 59 / 30.0 + 100.2);  // before the drop
+    QCOMPARE(lanes[1].instants[60], 60 / 30.0 + 100.5);  // the first frame after it
+    QCOMPARE(lanes[1].instants[119], 119 / 30.0 + 100.5);
+    QCOMPARE(lanes[2].id, QString("imu"));
+    QCOMPARE(lanes[2].instants[49], 0.49 + 99.0);
+    QCOMPARE(lanes[2].instants[50], 0.5 + 99.05);
+    QCOMPARE(lanes[3].id, QString("tracks"));
+    QVERIFY(std::abs(lanes[3].spans.back().end - (119 / 30.0 + 100.5 + 1 / 30.0)) < 1e-9);
+    // The inverse (the video pane's frame for a master time) goes through the segments too.
+    const auto& v = in.clocks.video.model;
+    QVERIFY(std::abs(v.toStream(101.0) - 0.8) < 1e-9);
+    QVERIFY(std::abs(v.toStream(103.0) - 2.5) < 1e-9);
+    // Master times inside the lost 0.3 s map before the drop (the last frame recorded).
+    QVERIFY(v.toStream(102.35) < 2.0);
   }
 };
 

@@ -75,6 +75,18 @@ void LayerPanel::setLayerColour(const QString& id, const QColor& colour) {
   paintSwatch(it->second);
 }
 
+void LayerPanel::setLayerName(const QString& id, const QString& name) {
+  auto it = layers_.find(id);
+  if (it == layers_.end()) return;
+  it->second.check->setText(name);
+  if (it->second.swatch) it->second.swatch->setToolTip(tr("Colour of %1").arg(name));
+}
+
+QString LayerPanel::layerName(const QString& id) const {
+  auto it = layers_.find(id);
+  return it == layers_.end() ? QString() : it->second.check->text();
+}
+
 void LayerPanel::setLayerAvailable(const QString& id, bool available, const QString& reason) {
   auto it = layers_.find(id);
   if (it == layers_.end()) return;

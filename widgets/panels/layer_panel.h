@@ -26,6 +26,9 @@ class LayerPanel : public QWidget {
   // Setters do not emit the signals (they mirror state changed elsewhere).
   void setLayerVisible(const QString& id, bool visible);
   void setLayerColour(const QString& id, const QColor& colour);
+  // The row's text, e.g. when the performer trajectory is coloured by error, not speed.
+  void setLayerName(const QString& id, const QString& name);
+  QString layerName(const QString& id) const;
   // Greys a layer out with a reason as tooltip (e.g. "no ground truth in this sequence").
   void setLayerAvailable(const QString& id, bool available, const QString& reason = {});
   void setColourByChoices(const QStringList& names, int current);
