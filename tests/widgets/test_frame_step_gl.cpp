@@ -1,0 +1,191 @@
+// The real main window under xvfb (xcb, OpenGL 3D view) stepping frame by frame on a
+// generated sequence: after each step (the F key's action) the LiDAR frame, the bodies, the
+// performer points, the frustum, the video frame, its overlay and the plots' playhead all
+// show the playhead's frame (video: the frame its clock model gives), and the 3D view
+// draws without VTK errors. Each step is timed until the last pane is updated (wall clock,
+// GUI-thread CPU and process CPU), and the 3D view's own GL draw separately.
+// S4D_MEASURE_SEQUENCE=DIR measures another sequence (e.g. a 1080p, 130k-point one).
+#include <time.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QSignalSpy>
+#include <QTest>
+#include <QTimer>
+#include <algorithm>
+
+#include "app/window/action_registry.h"
+#include "app/window/main_window.h"
+#include "app/window/review_panes_controller.h"
+#include "app/window/scene_layers_controller.h"
+#include "app/window/sequence_view_controller.h"
+#include "core/sequence/sequence.h"
+#include "core/synth/generator.h"
+#include "core/synth/synth_options.h"
+#include "tests/support/test_support.h"
+#include "vtk_error_guard.h"
+#include "widgets/layers/body_mesh_layer.h"
+#include "widgets/layers/camera_frustum_layer.h"
+#include "widgets/layers/human_points_layer.h"
+#include "widgets/panels/plot_panel.h"
+#include "widgets/timeline/playback_controller.h"
+#include "widgets/video/video_pane.h"
+#include "widgets/viewport/viewport_widget.h"
+#include "widgets/viewport/vtk_gl_widget.h"
+
+using namespace s4d;
+
+namespace {
+
+double cpuMs(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+struct Stats {
+  std::vector<double> values;
+  double mean() const {
+    double s = 0;
+    for (double v : values) s += v;
+    return values.empty() ? 0 : s / static_cast<double>(values.size());
+  }
+  double max() const {
+    return values.empty() ? 0 : *std::max_element(values.begin(), values.end());
+  }
+  double median() const {
+    if (values.empty()) return 0;
+    std::vector<double> v = values;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  }
+};
+
+}  // namespace
+
+class FrameStepGlTest : public QObject {
+  Q_OBJECT
+  std::unique_ptr<test::TempDir> dir_;
+  QString seq_;
+  CountingOutputWindow* vtkErrors_ = nullptr;
+
+ private slots:
+  void initTestCase() {
+    vtkErrors_ = installVtkErrorGuard();
+    QCOMPARE(QGuiApplication::platformName(), QString("xcb"));
+    dir_ = std::make_unique<test::TempDir>("framestep");
+    seq_ = qEnvironmentVariable("S4D_MEASURE_SEQUENCE");
+    if (seq_.isEmpty()) {
+      NullJobContext job;
+      seq_ = QString::fromStdString(
+          synth::generateCapture(synth::lightSynthOptions(6.0), dir_->path() / "seq", job)
+              .sequenceDir.string());
+    }
+  }
+
+  void everyPaneShowsTheSteppedFrame() {
+    app::MainWindow w;
+    w.setProjectFileOverride(QString::fromStdString((dir_->path() / "step.s4dproj").string()));
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
+    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
+    QSignalSpy loaded(layers, &app::SceneLayersController::dataLoaded);
+    w.openSequence(seq_);
+    QVERIFY(extras.count() > 0 || extras.wait(120000));
+    QVERIFY(loaded.count() > 0 || loaded.wait(120000));
+    for (const char* id : {"overlay.boxes", "overlay.lidar", "overlay.mesh"})
+      w.actions()->action(id)->setChecked(true);
+    const Sequence* seq = w.sequenceView()->sequence();
+    const int frames = static_cast<int>(seq->lidarFrameCount());
+    QVERIFY(frames > 40);
+    const auto* data = layers->data();
+    QVERIFY(data && !data->imu.empty());
+
+    app::SequenceViewController* view = w.sequenceView();
+    app::ReviewPanesController* panes = w.reviewPanes();
+    const bool hasVideo = !seq->layout().video.empty();
+    // Every pane on `frame`: the condition the step waits for.
+    auto settled = [&](int frame, int video) {
+      const bool body = data->imu.rowAt(frame) < 0 || layers->imuBody()->frame() == frame;
+      return view->shownLidarFrame() == frame && body && layers->humanPoints()->frame() == frame &&
+             layers->frustum()->frame() == frame && panes->overlayLidarFrame() == frame &&
+             (!hasVideo ||
+              (w.videoPane()->frameIndex() == video && panes->overlayVideoFrame() == video));
+    };
+    w.playback()->setCurrentFrame(10);
+    QTRY_VERIFY_WITH_TIMEOUT(settled(10, view->videoFrameForCurrentTime()), 30000);
+    w.viewport()->grabImage();
+
+    Stats wall, guiCpu, processCpu, gl;
+    const int steps = std::min(40, frames - 12);
+    QAction* next = w.actions()->action("play.next");
+    for (int i = 1; i <= steps; ++i) {
+      const int frame = 10 + i;
+      QElapsedTimer clock;
+      const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID), proc0 = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
+      clock.start();
+      next->trigger();
+      QCOMPARE(w.playback()->currentFrame(), frame);
+      const int video = view->videoFrameForCurrentTime();
+      if (!settled(frame, video)) {
+        QEventLoop loop;
+        auto check = [&] {
+          if (settled(frame, video)) loop.quit();
+        };
+        QMetaObject::Connection c[4] = {
+            connect(view, &app::SequenceViewController::lidarFrameShown, &loop, check),
+            connect(view, &app::SequenceViewController::videoFrameShown, &loop, check),
+            connect(layers, &app::SceneLayersController::bodiesShown, &loop, check),
+            connect(panes, &app::ReviewPanesController::overlayShown, &loop, check)};
+        QTimer::singleShot(20000, &loop, &QEventLoop::quit);
+        loop.exec();
+        for (auto& conn : c) disconnect(conn);
+      }
+      wall.values.push_back(clock.nsecsElapsed() * 1e-6);
+      guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
+      processCpu.values.push_back(cpuMs(CLOCK_PROCESS_CPUTIME_ID) - proc0);
+      QVERIFY2(settled(frame, video),
+               qPrintable(QString("frame %1: lidar %2 body %3 points %4 frustum %5 overlay %6/%7 "
+                                  "video %8 (want %9)")
+                              .arg(frame)
+                              .arg(view->shownLidarFrame())
+                              .arg(layers->imuBody()->frame())
+                              .arg(layers->humanPoints()->frame())
+                              .arg(layers->frustum()->frame())
+                              .arg(panes->overlayLidarFrame())
+                              .arg(panes->overlayVideoFrame())
+                              .arg(w.videoPane()->frameIndex())
+                              .arg(video)));
+      QCOMPARE(panes->plotPanel()->playheadTime(), w.playback()->currentTime());
+      clock.start();
+      const QImage img = w.viewport()->grabImage();  // renders the 3D view and reads it back
+      gl.values.push_back(clock.nsecsElapsed() * 1e-6);
+      QVERIFY(!img.isNull());
+    }
+    qInfo(
+        "frame step over %d steps (%zu-point frames, %s video): every pane updated after "
+        "median %.1f ms, mean %.1f ms, max %.1f ms wall; GUI thread CPU mean %.1f ms max %.1f "
+        "ms; process CPU (all threads) mean %.1f ms; 3D view GL draw + read-back median %.1f "
+        "ms, max %.1f ms",
+        steps, seq->lidarFrame(11)->size(),
+        hasVideo ? qPrintable(QString("%1x%2")
+                                  .arg(w.videoPane()->image().width())
+                                  .arg(w.videoPane()->image().height()))
+                 : "no",
+        wall.median(), wall.mean(), wall.max(), guiCpu.mean(), guiCpu.max(), processCpu.mean(),
+        gl.median(), gl.max());
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+};
+
+int main(int argc, char** argv) {
+  ui::VtkGlWidget::prepareApplication();
+  QApplication app(argc, argv);
+  FrameStepGlTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+#include "test_frame_step_gl.moc"
