@@ -144,7 +144,7 @@ void retimeVideoInWorld(StreamSync& video, const VideoObservations& obs, const C
     video.fit = fitClock(video.match.pairs, o.fit);
   }
   int found = 0;
-  for (const double master : masterJumps) {
+  for (const double master : o.findMissingVideoJumps ? masterJumps : std::vector<double>{}) {
     bool paired = false;
     for (const PeakPair& p : video.match.pairs)
       paired = paired || std::abs(p.master - master) < 0.3;

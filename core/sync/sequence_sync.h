@@ -43,6 +43,10 @@ struct SequenceSyncOptions {
   // (video_heights.h: keypoints from <seq>_detections_coco.json, else box bottoms, lifted
   // with the LiDAR trajectory's camera poses); 0 = off.
   int videoWorldRounds = 3;
+  // Then look for confirmed LiDAR jumps left without a video peak where the clock puts them.
+  // Off: on seeds 2 and 5 the peaks found so were 10 ms off and made the drift worse than
+  // none (591 and 322 ppm from 3 and 4 pairs): the performer's boxes there are incomplete.
+  bool findMissingVideoJumps = false;
   VideoApexOptions videoApex;
 };
 

@@ -6,6 +6,14 @@
 //   S4D_MEASURE=1 test_sync --gtest_filter='SyncAccuracy.Measure*'
 // S4D_SYNC_CACHE=DIR keeps the generated folders (DIR/seedN) for later runs;
 // S4D_SYNC_SEQS=DIR1,DIR2,... measures existing generated folders instead.
+// Measured 2026-12-13 on `--headless synth --seconds 20 --seed N --lidar-beams 128` folders
+// (default offsets), seeds 1-5, errors imu ms / imu ppm / video ms / video ppm:
+//   1: -0.61 / 21.6 / -0.32 / 132.4      2: -0.32 / -11.1 / 0.48 / (2 jumps, no drift)
+//   3: -1.46 / 69.9 / -3.26 / 122.5      4: 0.35 / -67.0 / 2.23 / -232.7
+//   5: -1.17 / 53.6 / -1.72 / (2 jumps, no drift)
+// Offsets and the IMU drift meet the requirement; the video drift does not: each jump is
+// timed to 1-3 ms in the video and 1-2 ms in the LiDAR, and 2 ms over the 17 s between the
+// first and last jumps is already 120 ppm.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
