@@ -1,11 +1,11 @@
 // The Capture menu offscreen on a raw capture (a light generated 5 s sequence with its labels,
 // dataset_params, detections, scene map and IMU npz removed, one frame's pose and points
 // moved 0.3 m): it opens with hints for what is missing; Convert BVH writes the npz and the
-// IMU body appears; Detect people writes detections the sequence then finds; Build scene
-// map writes the map and mesh and the scene layer loads it; Check trajectory stores review
-// items for the moved frame (undoable); accepting the refined poses of a range is one undo
-// step and moves the sensor trajectory; a cancelled map build writes nothing; a corrupt BVH
-// is an error naming the file.
+// IMU body appears; Detect people writes detections the sequence then finds (Ctrl+T tracks them);
+// Build scene map writes the map and mesh and the scene layer loads it; Check trajectory stores
+// review items for the moved frame (undoable); accepting the refined poses of a range is one undo
+// step (the proposed pose takes the 0.3 m back out); a cancelled map build writes nothing; a
+// corrupt BVH is an error naming the file.
 #include <QAction>
 #include <QSignalSpy>
 #include <QTest>
@@ -135,6 +135,12 @@ class CaptureControllerTest : public QObject {
     QVERIFY(fs::exists(out));
     QVERIFY(fs::file_size(out) > 0);
     QCOMPARE(w_->sequenceView()->sequence()->layout().detectionsMot, out);
+    // The Tracks dock's Ctrl+T tracks them into the project.
+    QAction* track = w_->actions()->action("tracks.import");
+    QVERIFY(track);
+    track->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(!w_->project()->store().tracks(annotation_kinds::kTrackBox).empty(),
+                             120000);
   }
 
   void buildSceneMapLoadsTheNewMap() {
