@@ -1,9 +1,10 @@
-// `--headless fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ]
+// `--headless fit SEQ [--segment START:END] [--k N] [--preset FILE|NAME] [--model NPZ]
 // [--method joint|icp] [--out FILE.npz] [--project FILE] [--json]`: fits the performer's
 // global translation, orientation and body pose to the LiDAR human points, segment by
 // segment, and
 // reports losses, times and, when SEQ/ground_truth exists, the errors before and after.
 #include <filesystem>
+#include <optional>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -15,7 +16,9 @@
 #include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/fit_options.h"
+#include "core/fit/fit_presets.h"
 #include "core/fit/icp_baseline.h"
+#include "core/fit/segment_camera.h"
 #include "core/fit/sequence_fitter.h"
 #include "core/npz/npz.h"
 #include "core/project/annotation_kinds.h"
@@ -27,16 +30,23 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kUsage =
-    "fit SEQ [--segment START:END] [--k N] [--preset FILE] [--model NPZ] [--method joint|icp]\n"
-    "        [--out FILE.npz] [--project FILE] [--threads N] [--json]\n"
+    "fit SEQ [--segment START:END] [--k N] [--preset FILE|NAME] [--model NPZ] [--method "
+    "joint|icp]\n"
+    "        [--out FILE.npz] [--project FILE] [--threads N] [--refine-camera] [--json]\n"
     "  Fits the performer's global translation, orientation and body pose (legs and spine by\n"
     "  default, preset pose_mode) near the IMU's to the human points of <seq>_labels.pkl with the "
     "scene map for foot contact, k LiDAR\n"
     "  frames per segment (default 100). START:END are frame indices (inclusive, default all).\n"
     "  --method icp runs the per-frame rigid ICP baseline instead. --preset reads FitOptions\n"
-    "  as JSON. --out writes poses (n,72), trans (n,3), frames (n,) as npz. --project stores\n"
+    "  as JSON (or names a built-in preset: default, fast, accurate). --out writes poses (n,72), "
+    "trans (n,3), frames (n,) as npz. --project stores\n"
     "  fit.segment, fit.result (state pending, input fingerprint) and fit.motion per segment\n"
-    "  (as one undoable command each). With\n"
+    "  (as one undoable command each); the project's human.points edits (removed and added\n"
+    "  points, invalid frames) apply to the fit's points. --refine-camera refines the camera\n"
+    "  extrinsic per video frame of each segment (RGB_frames keypoints and box against the\n"
+    "  fitted body, from cam_pose re-based on the project's lidar2cam) and reports the keypoint "
+    "error before and\n"
+    "  after (stored in fit.result with --project). With\n"
     "  SEQ/ground_truth/smpl_gt.npz, prints G-MPJPE and MPJPE (mm) of the IMU and the fit.";
 
 struct Range {
@@ -120,11 +130,11 @@ void writeMotionNpz(const fs::path& file, const std::vector<SmplPose>& poses,
 int run(CommandContext& ctx) {
   ArgParser args;
   args.option("segment").option("k").option("preset").option("model").option("method");
-  args.option("out").option("project").option("threads").flag("json");
+  args.option("out").option("project").option("threads").flag("json").flag("refine-camera");
   args.parse(ctx.args, 1, 1);
   const fs::path seq = args.positional()[0];
   fit::FitOptions options;
-  if (args.has("preset")) options = fit::readFitPreset(args.get("preset"));
+  if (args.has("preset")) options = fit::resolveFitPreset(args.get("preset"));
   options.segmentFrames = static_cast<int>(args.getInt("k", options.segmentFrames));
   options.threads = static_cast<int>(args.getInt("threads", options.threads));
   if (options.overlapFrames >= options.segmentFrames)
@@ -140,7 +150,14 @@ int run(CommandContext& ctx) {
   fit::FitInputLoadOptions load;
   load.modelNpz = args.get("model");
   SubJobContext loadJob(ctx.job, 0.0, 0.1);
-  const fit::FitInput input = fit::loadFitInput(seq, load, loadJob);
+  fit::FitInput input = fit::loadFitInput(seq, load, loadJob);
+  std::optional<ProjectStore> store;
+  fit::PointEditStats edits;
+  if (args.has("project")) {
+    store.emplace(args.get("project"));
+    edits = fit::applyHumanPointEdits(input, fit::readHumanPointEdits(*store),
+                                      fit::sequenceLidarFrameLoader(seq), store->file().string());
+  }
   const Range range = parseSegment(args.get("segment"), static_cast<int>(input.frames.size()));
   SubJobContext fitJob(ctx.job, 0.1, 1.0);
 
@@ -162,16 +179,48 @@ int run(CommandContext& ctx) {
     segments.push_back(std::move(r));
   }
 
+  // Camera refinement per segment, on the joined motion.
+  std::vector<fit::SegmentCameraResult> cameras;
+  if (args.has("refine-camera")) {
+    fit::VideoFitInput video = fit::loadVideoFitInput(seq);
+    // Start from the project's calibration when it has one (calib.extrinsics lidar2cam).
+    if (store)
+      if (const auto text = store->get(annotation_kinds::kExtrinsics, "lidar2cam")) {
+        const auto j = nlohmann::json::parse(*text, nullptr, false);
+        if (!j.is_object() || !j.contains("matrix") || !j["matrix"].is_array() ||
+            j["matrix"].size() != 16)
+          throw FormatError(store->file().string(), "calib.extrinsics lidar2cam has no 4x4 matrix");
+        Eigen::Matrix4d m;
+        for (int k = 0; k < 16; ++k) {
+          if (!j["matrix"][k].is_number())
+            throw FormatError(store->file().string(), "calib.extrinsics lidar2cam: not a number");
+          m(k / 4, k % 4) = j["matrix"][k].get<double>();
+        }
+        fit::rebaseVideoCalibration(video, m);
+      }
+    for (const auto& s : segments)
+      cameras.push_back(fit::refineSegmentCamera(video, input, poses, trans, range.first, s.first,
+                                                 s.last, {}, ctx.job));
+  }
+
   nlohmann::json report = {{"sequence", seq.string()}, {"method", method},
                            {"first", range.first},     {"last", range.last},
                            {"seconds", seconds},       {"segments", nlohmann::json::array()}};
-  for (const auto& s : segments)
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const auto& s = segments[i];
     report["segments"].push_back({{"first", s.first},
                                   {"last", s.last},
                                   {"seconds", s.seconds},
                                   {"iterations", s.iterations},
                                   {"initial", lossJson(s.initial)},
                                   {"final", lossJson(s.final)}});
+    if (i < cameras.size())
+      report["segments"].back()["camera"] = {
+          {"video_frames", cameras[i].videoFrames.size()},
+          {"refined_frames", cameras[i].refinedFrames},
+          {"keypoint_rms_px_before", cameras[i].keypointRmsBefore},
+          {"keypoint_rms_px_after", cameras[i].keypointRmsAfter}};
+  }
   const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
   if (fs::exists(truthFile)) {
     SmplMotion truth = readTruth(truthFile);
@@ -198,15 +247,26 @@ int run(CommandContext& ctx) {
     report["out"] = args.get("out");
   }
   if (args.has("project")) {
-    ProjectStore store(args.get("project"));
-    UndoStack undo(store);
-    const std::string fingerprint = fit::fitInputFingerprint(seq, &store);
-    for (const auto& s : segments) {
+    UndoStack undo(*store);
+    const std::string fingerprint = fit::fitInputFingerprint(seq, &*store);
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const auto& s = segments[i];
       fit::FitRecord record =
           fit::makeFitRecord(s, poses, trans, range.first, input, method, fingerprint);
+      if (i < cameras.size()) {
+        record.cameraFrames = cameras[i].videoFrames;
+        for (const auto& c : cameras[i].frames)
+          record.cameraPoses.push_back(c.worldToCamera.matrix());
+        record.cameraRmsBefore = cameras[i].keypointRmsBefore;
+        record.cameraRmsAfter = cameras[i].keypointRmsAfter;
+      }
       undo.push(fit::storeFitRecordCommand(record));
     }
     report["project"] = args.get("project");
+    report["point_edits"] = {{"frames", edits.framesEdited},
+                             {"invalid_frames", edits.framesInvalid},
+                             {"points_removed", edits.pointsRemoved},
+                             {"points_added", edits.pointsAdded}};
   }
 
   if (args.has("json")) {
@@ -218,7 +278,12 @@ int run(CommandContext& ctx) {
   for (const auto& s : report["segments"])
     ctx.out << "  segment " << s["first"] << ".." << s["last"] << ": " << s["seconds"] << " s, "
             << s["iterations"] << " iterations, loss " << s["initial"]["total"] << " -> "
-            << s["final"]["total"] << "\n";
+            << s["final"]["total"]
+            << (s.contains("camera")
+                    ? ", camera keypoints " + s["camera"]["keypoint_rms_px_before"].dump() +
+                          " -> " + s["camera"]["keypoint_rms_px_after"].dump() + " px"
+                    : std::string())
+            << "\n";
   if (report.contains("ground_truth")) {
     const auto& g = report["ground_truth"];
     ctx.out << "vs ground truth: G-MPJPE " << g["imu"]["g_mpjpe_mm"] << " mm (IMU) -> "

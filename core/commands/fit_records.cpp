@@ -97,8 +97,20 @@ std::unique_ptr<Command> storeFitRecordCommand(const FitRecord& r) {
                   {"frame_data_rms_imu", nullableArray(r.frameDataRmsImu)}};
   if (r.imuGlobalMpjpe) metrics["imu_g_mpjpe_mm"] = *r.imuGlobalMpjpe;
   if (r.fitGlobalMpjpe) metrics["fit_g_mpjpe_mm"] = *r.fitGlobalMpjpe;
-  const json result = {
+  json result = {
       {"state", r.state}, {"method", r.method}, {"input", r.fingerprint}, {"metrics", metrics}};
+  if (!r.cameraFrames.empty()) {
+    json poses = json::array();
+    for (const Eigen::Matrix4d& m : r.cameraPoses) {
+      json flat = json::array();
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) flat.push_back(m(a, b));
+      poses.push_back(std::move(flat));
+    }
+    result["camera"] = {{"video_frames", r.cameraFrames}, {"cam_pose", std::move(poses)}};
+    if (r.cameraRmsBefore) result["camera"]["keypoint_rms_px_before"] = *r.cameraRmsBefore;
+    if (r.cameraRmsAfter) result["camera"]["keypoint_rms_px_after"] = *r.cameraRmsAfter;
+  }
   json motion = {{"first", r.first}, {"last", r.last}, {"method", r.method}, {"betas", r.betas}};
   motion["poses"] = json::array();
   motion["trans"] = json::array();
@@ -199,6 +211,13 @@ std::optional<FitRecord> readFitMotion(ProjectStore& store, const std::string& k
     throw FormatError(file, "fit.motion '" + key + "': " + ex.what());
   }
   return r;
+}
+
+std::vector<HumanPointEdit> readHumanPointEdits(ProjectStore& store) {
+  std::vector<HumanPointEdit> out;
+  for (const FrameItem& item : store.trackItems(annotation_kinds::kHumanPointEdit, 0))
+    out.push_back({item.frame, item.value});
+  return out;
 }
 
 std::string fitInputFingerprint(const std::filesystem::path& sequenceDir, ProjectStore* store) {

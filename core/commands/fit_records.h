@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/fit/fit_input.h"
+#include "core/fit/fit_point_edits.h"
 #include "core/fit/segment_fitter.h"
 
 namespace s4d {
@@ -36,6 +37,11 @@ struct FitRecord {
   int iterations = 0;
   LossTerms initial, final;
   std::optional<double> imuGlobalMpjpe, fitGlobalMpjpe;  // mm, when a truth exists
+  // Camera refinement (fit --refine-camera): the refined world -> camera of each video frame
+  // of the segment, and the mean keypoint reprojection error (px) before and after.
+  std::vector<int> cameraFrames;
+  std::vector<Eigen::Matrix4d> cameraPoses;
+  std::optional<double> cameraRmsBefore, cameraRmsAfter;
 };
 
 // The record of a segment of a fit (poses and trans sliced from the joined motion that
@@ -64,6 +70,9 @@ struct FitSummary {
 std::vector<FitSummary> readFitSummaries(ProjectStore& store);
 // The stored motion of one key (nullopt when absent).
 std::optional<FitRecord> readFitMotion(ProjectStore& store, const std::string& key);
+
+// The project's human-point edits of the performer (track 0), in frame order.
+std::vector<HumanPointEdit> readHumanPointEdits(ProjectStore& store);
 
 // Fingerprint of what a fit of `sequenceDir` reads: the label file and scene map (size and
 // modification time) and the project's sync, calibration and human-point edits.

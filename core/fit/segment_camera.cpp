@@ -25,6 +25,7 @@ VideoFitInput loadVideoFitInput(const std::filesystem::path& sequenceDir) {
                       "RGB_frames lidar_tstamps, cam_pose, bbox and skel_2d differ in length");
   VideoFitInput v;
   v.camera = lab.rgbInfo->camera;
+  v.lidarToCamera = lab.rgbInfo->lidarToCamera;
   if (!v.camera.valid()) throw FormatError(file, "RGB_info has no valid intrinsics");
   v.lidarTimes = rf.lidarTstamps;
   v.boxes = rf.bbox;
@@ -34,6 +35,15 @@ VideoFitInput loadVideoFitInput(const std::filesystem::path& sequenceDir) {
     if (rf.camPose[j] && rf.camPose[j]->allFinite())
       v.camPose[j] = Eigen::Isometry3d(*rf.camPose[j]);
   return v;
+}
+
+void rebaseVideoCalibration(VideoFitInput& video, const Eigen::Matrix4d& lidarToCamera) {
+  if (!lidarToCamera.allFinite())
+    throw InvalidArgument("camera refinement: the new lidar2cam is not finite");
+  const Eigen::Isometry3d change(lidarToCamera * video.lidarToCamera.inverse());
+  for (auto& pose : video.camPose)
+    if (pose) *pose = change * *pose;
+  video.lidarToCamera = lidarToCamera;
 }
 
 SegmentCameraResult refineSegmentCamera(const VideoFitInput& video, const FitInput& input,

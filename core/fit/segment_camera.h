@@ -16,6 +16,7 @@ namespace s4d::fit {
 // the calibrated world -> camera pose, the performer's box and keypoints (nullopt: none).
 struct VideoFitInput {
   CameraIntrinsics camera;
+  Eigen::Matrix4d lidarToCamera = Eigen::Matrix4d::Identity();  // what cam_pose was made with
   std::vector<double> lidarTimes;
   std::vector<std::optional<Eigen::Isometry3d>> camPose;
   std::vector<std::optional<Box2d>> boxes;
@@ -25,6 +26,10 @@ struct VideoFitInput {
 // From <seq>_labels.pkl (RGB_info, RGB_frames). Throws FormatError naming the file when it
 // has no RGB_info / RGB_frames or their lengths differ.
 VideoFitInput loadVideoFitInput(const std::filesystem::path& sequenceDir);
+
+// Re-bases every cam_pose on another calibrated lidar2cam (the project's):
+// cam_pose' = lidar2cam' * lidar2cam^-1 * cam_pose.
+void rebaseVideoCalibration(VideoFitInput& video, const Eigen::Matrix4d& lidarToCamera);
 
 struct SegmentCameraResult {
   std::vector<int> videoFrames;               // 0-based video frame of each entry
