@@ -17,6 +17,7 @@
 #include "app/jobs/job_status_widget.h"
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
+#include "app/window/calibration_controller.h"
 #include "app/window/capture_controller.h"
 #include "app/window/evaluation_controller.h"
 #include "app/window/export_controller.h"
@@ -67,11 +68,12 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
   new TrackEditController(this);   // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
   new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
+  new CalibrationController(this);  // Calibration dock and menu: pick pairs Ctrl+K, solve Ctrl+Shift+K
   new CaptureController(this);     // Capture menu: map, trajectory check, detection, BVH to SMPL
   // The review docks share one tab group beside the plots: stacked, their minimum heights
   // made the window taller than a laptop screen and pushed the timeline off it.
   if (auto* plots = findChild<QDockWidget*>("plotDock")) {
-    for (const char* name : {"fitDock", "evaluationDock", "tracksDock", "syncDock"})
+    for (const char* name : {"fitDock", "evaluationDock", "tracksDock", "syncDock", "calibrationDock"})
       if (auto* d = findChild<QDockWidget*>(name)) tabifyDockWidget(plots, d);
     plots->raise();
   }
