@@ -2,13 +2,17 @@
 
 #include <QAction>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QMenu>
+#include <QSettings>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <mutex>
 
 #include "app/jobs/job_runner.h"
 #include "app/project/project_session.h"
+#include "app/window/accepted_fit_motion.h"
 #include "app/window/action_registry.h"
 #include "app/window/fit_preview_motion.h"
 #include "app/window/main_window.h"
@@ -19,6 +23,8 @@
 #include "core/base/log.h"
 #include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
+#include "core/fit/fit_point_edits.h"
+#include "core/fit/fit_presets.h"
 #include "core/fit/sequence_fitter.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
@@ -114,6 +120,7 @@ FitController::FitController(MainWindow* window)
   QAction* rejectAction =
       a->add("fit.reject", tr("Reject the selected fit"), tr("Fit"), QKeySequence(tr("Alt+R")));
   QAction* cancelAction = a->add("fit.cancel", tr("Cancel the queued fits"), tr("Fit"));
+  QAction* presetAction = a->add("fit.loadPreset", tr("Load a fit preset file..."), tr("Fit"));
   panel_ = new ui::FitPanel(window);
   auto* dock = new QDockWidget(tr("Fit"), window);
   dock->setObjectName("fitDock");
@@ -130,14 +137,21 @@ FitController::FitController(MainWindow* window)
   connect(panel_, &ui::FitPanel::rejectRequested, this, &FitController::reject);
   connect(panel_, &ui::FitPanel::cancelRequested, this, &FitController::cancelAll);
   connect(panel_, &ui::FitPanel::selectionChanged, this, &FitController::preview);
+  connect(panel_, &ui::FitPanel::presetChosen, this, &FitController::choosePreset);
+  connect(panel_, &ui::FitPanel::presetFileRequested, this, &FitController::loadPresetFile);
+  connect(presetAction, &QAction::triggered, this, &FitController::loadPresetFile);
+  // This controller owns the fitted body (accepted fits plus the previewed one).
+  window->reviewPanes()->setFittedBodyOwner(this);
   connect(window, &MainWindow::sequenceOpened, this, &FitController::onSequenceOpened);
-  // After the review panes' own refresh (connected earlier), so the preview wins.
   connect(window->sequenceView()->sceneLayers(), &SceneLayersController::dataLoaded, this,
           &FitController::refresh);
   if (auto* menu = window->findChild<QMenu*>("reviewMenu")) {
     menu->addSeparator();
-    menu->addActions({fitAction, acceptAction, rejectAction, cancelAction});
+    menu->addActions({fitAction, acceptAction, rejectAction, cancelAction, presetAction});
   }
+  // The remembered preset; a file gone since falls back to the defaults.
+  const QString remembered = QSettings().value("fit/preset", "default").toString();
+  if (!choosePreset(remembered)) choosePreset("default");
   if (auto* menu = window->findChild<QMenu*>("viewMenu")) menu->addAction(dock->toggleViewAction());
   a->loadUserShortcuts();
 }
@@ -148,6 +162,7 @@ void FitController::onSequenceOpened() {
   queue_.clear();
   cache_ = std::make_shared<InputCache>();  // a running fit keeps the old one
   previewKey_.clear();
+  shownSignature_.clear();
   disconnect(projectConnection_);
   if (ProjectSession* p = window_->project())
     projectConnection_ = connect(p, &ProjectSession::changed, this, &FitController::refresh);
@@ -156,6 +171,37 @@ void FitController::onSequenceOpened() {
 
 void FitController::setStatus(const QString& text) {
   panel_->setStatus(text);
+}
+
+bool FitController::choosePreset(const QString& nameOrFile) {
+  QStringList builtins;
+  for (const std::string& n : fit::builtinFitPresetNames()) builtins << QString::fromStdString(n);
+  try {
+    options_ = fit::resolveFitPreset(nameOrFile.toStdString());
+  } catch (const std::exception& e) {
+    setStatus(tr("Preset not used: %1").arg(QString::fromUtf8(e.what())));
+    panel_->setPresets(builtins, preset_);
+    return false;
+  }
+  preset_ = nameOrFile;
+  QSettings().setValue("fit/preset", preset_);
+  panel_->setPresets(builtins, preset_);
+  setStatus(tr("New fits use the preset %1 (k = %2, %3 iterations x %4 rounds).")
+                .arg(preset_)
+                .arg(options_.segmentFrames)
+                .arg(options_.iterations)
+                .arg(options_.outerRounds));
+  return true;
+}
+
+void FitController::loadPresetFile() {
+  const QString file = QFileDialog::getOpenFileName(window_, tr("Load a fit preset"), QString(),
+                                                    tr("Fit presets (*.json);;All files (*)"));
+  if (file.isEmpty()) {
+    choosePreset(preset_);  // the picker shows the preset in use again
+    return;
+  }
+  choosePreset(file);
 }
 
 bool FitController::fitLoopRange() {
@@ -173,7 +219,8 @@ bool FitController::fitFrames(int firstFrame, int lastFrame) {
     setStatus(tr("Nothing to fit yet: open a sequence with a project and IMU motion."));
     return false;
   }
-  Request r{-1, -1, {}};
+  Request r;
+  r.first = r.last = -1;
   for (int f = std::max(0, firstFrame); f <= lastFrame; ++f) {
     const int row = data->imu.rowAt(f);
     if (row < 0) continue;
@@ -186,7 +233,14 @@ bool FitController::fitFrames(int firstFrame, int lastFrame) {
                   .arg(lastFrame));
     return false;
   }
-  r.fingerprint = fit::fitInputFingerprint(seq->layout().root, &project->store());
+  try {
+    r.fingerprint = fit::fitInputFingerprint(seq->layout().root, &project->store());
+    r.edits = fit::readHumanPointEdits(project->store());
+    r.projectFile = project->store().file().string();
+  } catch (const std::exception& e) {
+    setStatus(QString::fromUtf8(e.what()));
+    return false;
+  }
   queue_.push_back(std::move(r));
   startNext();
   refresh();
@@ -211,7 +265,13 @@ void FitController::startNext() {
       tr("Fitting frames %1..%2").arg(req.first).arg(req.last),
       [cache, root, req, options, records](JobContext& job) {
         SubJobContext loadJob(job, 0.0, 0.1);
-        const auto input = cache->get(root, loadJob);
+        std::shared_ptr<const fit::FitInput> input = cache->get(root, loadJob);
+        if (!req.edits.empty()) {  // the annotator's point edits, on a copy of the cached input
+          auto edited = std::make_shared<fit::FitInput>(*input);
+          fit::applyHumanPointEdits(*edited, req.edits, fit::sequenceLidarFrameLoader(root),
+                                    req.projectFile);
+          input = std::move(edited);
+        }
         if (req.last >= static_cast<int>(input->frames.size()))
           throw InvalidArgument("the fit range lies outside the label frames");
         SubJobContext fitJob(job, 0.1, 1.0);
@@ -334,14 +394,26 @@ void FitController::showPreview() {
   for (const auto& s : summaries_)
     if (QString::fromStdString(s.key) == previewKey_) shown = &s;
   showCurves(shown);
-  if (!data || !p) return;
+  if (!data || !p) {
+    shownSignature_.clear();
+    if (layers->hasAcceptedFit()) layers->setAcceptedFitMotion(nullptr);
+    return;
+  }
   try {
+    // Re-read the motions only when the accepted set, the previewed fit or the data changed.
+    std::string signature = acceptedFitSignature(p->store()) + "#" +
+                            std::to_string(reinterpret_cast<std::uintptr_t>(data));
+    if (shown && shown->state != "rejected") signature += "#" + shown->key;
+    if (signature == shownSignature_) return;
     std::optional<fit::FitRecord> extra;
     if (shown && shown->state != "rejected") extra = fit::readFitMotion(p->store(), shown->key);
     layers->setAcceptedFitMotion(std::make_shared<const FrameMotion>(
         fitPreviewMotion(*data, p->store(), extra ? &*extra : nullptr)));
+    shownSignature_ = std::move(signature);
   } catch (const std::exception& e) {
     log::warning("fit preview: ", e.what());
+    shownSignature_.clear();
+    layers->setAcceptedFitMotion(nullptr);
   }
 }
 

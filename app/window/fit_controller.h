@@ -6,7 +6,10 @@
 // fit is shown as the fitted body beside the IMU body (before / after) and its per-frame
 // point-to-surface RMS, before and after, on the plot panel. Accept (Alt+A) and reject
 // (Alt+R) are undoable. A fit whose inputs changed since (label file, scene map, the
-// project's sync and calibration) is listed as stale.
+// project's sync, calibration and human-point edits) is listed as stale; the project's
+// human-point edits apply to the points a fit sees. New fits use the preset picked in the
+// dock (built-in or a JSON file; remembered in the settings). This controller owns the
+// fitted body of the 3D view: the accepted fits with the selected fit laid over them.
 
 #include <QObject>
 #include <QString>
@@ -49,6 +52,10 @@ class FitController : public QObject {
   int pendingRequests() const { return static_cast<int>(queue_.size()) + (runningJob_ ? 1 : 0); }
   // The options new fits use (tests shorten them).
   fit::FitOptions& options() { return options_; }
+  // Uses a built-in preset name or a preset file for new fits and remembers the choice.
+  // False (and the reason in the status) for a bad file or an unknown name.
+  bool choosePreset(const QString& nameOrFile);
+  QString preset() const { return preset_; }
 
  signals:
   void fitStored(const QString& key);
@@ -59,6 +66,8 @@ class FitController : public QObject {
   struct Request {
     int first = 0, last = 0;  // label rows (fit input frames)
     std::string fingerprint;
+    std::vector<fit::HumanPointEdit> edits;  // the project's, when the fit was asked for
+    std::string projectFile;                 // names the project in errors of the edits
   };
   struct InputCache;
   void onSequenceOpened();
@@ -67,6 +76,7 @@ class FitController : public QObject {
   void showPreview();
   void showCurves(const fit::FitSummary* s);
   void setStatus(const QString& text);
+  void loadPresetFile();
 
   MainWindow* window_;
   ui::FitPanel* panel_;
@@ -79,6 +89,8 @@ class FitController : public QObject {
   QString previewKey_;
   QMetaObject::Connection projectConnection_;
   fit::FitOptions options_;
+  QString preset_ = "default";
+  std::string shownSignature_;  // what the fitted body shows now (skips needless re-reads)
 };
 
 }  // namespace s4d::app

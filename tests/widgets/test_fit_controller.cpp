@@ -1,10 +1,13 @@
 // The fit controller offscreen on a light generated sequence: two segments queued from the
 // loop range and by frames, stored as pending fits (listed with their errors, fitted body
 // and RMS curves shown), accepted and undone, marked stale by a calibration change, and a
-// cancelled fit that stores nothing.
+// cancelled fit that stores nothing; human-point edits reach the fit and mark fits stale;
+// presets are picked, refused when bad and remembered.
 #include <QAction>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTest>
+#include <cmath>
 
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
@@ -13,6 +16,7 @@
 #include "app/window/review_panes_controller.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
+#include "core/fit/fit_presets.h"
 #include "core/project/annotation_commands.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
@@ -107,12 +111,59 @@ class FitControllerTest : public QObject {
     QVERIFY(fit_->reject(key));
     QCOMPARE(fit_->summaries()[0].state, std::string("rejected"));
 
+    // A human-point edit makes the fits stale; undoing it makes them fresh again.
+    w_->project()->push(std::make_unique<SetFrameItemCommand>(annotation_kinds::kHumanPointEdit, 0,
+                                                              20, R"({"invalid": true})"));
+    QVERIFY(fit_->isStale(fit_->summaries()[0]));
+    QVERIFY(w_->project()->undo());
+    QVERIFY(!fit_->isStale(fit_->summaries()[0]));
+
     // A new calibration makes both fits stale.
     w_->project()->push(std::make_unique<SetAnnotationCommand>(
         annotation_kinds::kExtrinsics, "lidar2cam",
         R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})"));
     QVERIFY(fit_->isStale(fit_->summaries()[0]));
     QVERIFY(fit_->panel()->row(1).state.contains("stale"));
+  }
+
+  void pointEditsReachTheFit() {
+    openFresh("edits.s4dproj");
+    // Frames 12..15 marked invalid: the fit has no points there (no RMS).
+    for (int f = 12; f <= 15; ++f)
+      w_->project()->push(std::make_unique<SetFrameItemCommand>(annotation_kinds::kHumanPointEdit,
+                                                                0, f, R"({"invalid": true})"));
+    QSignalSpy stored(fit_, &app::FitController::fitStored);
+    QVERIFY(fit_->fitFrames(10, 29));
+    QTRY_COMPARE_WITH_TIMEOUT(stored.count(), 1, 120000);
+    const auto& s = fit_->summaries();
+    QCOMPARE(s.size(), std::size_t(1));
+    QVERIFY(!fit_->isStale(s[0]));
+    QCOMPARE(s[0].frameDataRms.size(), std::size_t(20));
+    for (int i = 0; i < 20; ++i)
+      QCOMPARE(std::isfinite(s[0].frameDataRms[i]), i + 10 < 12 || i + 10 > 15);
+  }
+
+  void presetsArePickedAndRemembered() {
+    openFresh("presets.s4dproj");
+    QVERIFY(fit_->choosePreset("fast"));
+    QCOMPARE(fit_->options().iterations, fit::builtinFitPreset("fast").iterations);
+    QCOMPARE(fit_->panel()->currentPreset(), QString("fast"));
+    QCOMPARE(QSettings().value("fit/preset").toString(), QString("fast"));
+    QVERIFY(!fit_->choosePreset(QString::fromStdString((dir_->path() / "none.json").string())));
+    QVERIFY(fit_->panel()->status().contains("none.json"));
+    QCOMPARE(fit_->preset(), QString("fast"));
+    const auto file = dir_->path() / "mine.json";
+    fit::FitOptions mine;
+    mine.segmentFrames = 40;
+    mine.overlapFrames = 5;
+    fit::writeFitPreset(file, mine);
+    QVERIFY(fit_->choosePreset(QString::fromStdString(file.string())));
+    QCOMPARE(fit_->options().segmentFrames, 40);
+    QCOMPARE(fit_->panel()->currentPreset(), QString::fromStdString(file.string()));
+    // A new window picks the remembered preset up.
+    openFresh("presets2.s4dproj");
+    QCOMPARE(fit_->preset(), QString::fromStdString(file.string()));
+    QVERIFY(fit_->choosePreset("default"));
   }
 
   void cancelledFitStoresNothing() {

@@ -1,5 +1,7 @@
 #include "widgets/panels/fit_panel.h"
 
+#include <QComboBox>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -26,11 +28,20 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   status_ = new QLabel(this);
   status_->setObjectName("fitStatus");
   status_->setWordWrap(true);
+  preset_ = new QComboBox(this);
+  preset_->setObjectName("fitPreset");
+  preset_->setToolTip(tr("Fit options of new fits: a built-in preset or a JSON preset file"));
+  auto* presetLabel = new QLabel(tr("&Preset:"), this);
+  presetLabel->setBuddy(preset_);
   auto* buttons = new QHBoxLayout;
   for (QPushButton* b : {fit_, accept_, reject_, cancel_}) buttons->addWidget(b);
+  auto* presetRow = new QHBoxLayout;
+  presetRow->addWidget(presetLabel);
+  presetRow->addWidget(preset_, 1);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(buttons);
+  layout->addLayout(presetRow);
   layout->addWidget(tree_, 1);
   layout->addWidget(status_);
   connect(fit_, &QPushButton::clicked, this, &FitPanel::fitRequested);
@@ -40,6 +51,13 @@ FitPanel::FitPanel(QWidget* parent) : QWidget(parent) {
   });
   connect(reject_, &QPushButton::clicked, this, [this] {
     if (!selectedKey().isEmpty()) emit rejectRequested(selectedKey());
+  });
+  connect(preset_, &QComboBox::activated, this, [this](int index) {
+    const QString value = preset_->itemData(index).toString();
+    if (value.isEmpty())
+      emit presetFileRequested();
+    else
+      emit presetChosen(value);
   });
   connect(tree_, &QTreeWidget::itemSelectionChanged, this, [this] {
     updateButtons();
@@ -94,6 +112,23 @@ void FitPanel::setStatus(const QString& text) {
 }
 QString FitPanel::status() const {
   return status_->text();
+}
+
+void FitPanel::setPresets(const QStringList& builtins, const QString& current) {
+  const QSignalBlocker block(preset_);
+  preset_->clear();
+  for (const QString& name : builtins) preset_->addItem(name, name);
+  if (!current.isEmpty() && !builtins.contains(current)) {
+    preset_->addItem(QFileInfo(current).fileName(), current);
+    preset_->setItemData(preset_->count() - 1, current, Qt::ToolTipRole);
+  }
+  preset_->addItem(tr("From file..."), QString());
+  const int index = preset_->findData(current);
+  preset_->setCurrentIndex(index >= 0 ? index : 0);
+}
+
+QString FitPanel::currentPreset() const {
+  return preset_->currentData().toString();
 }
 
 void FitPanel::updateButtons() {

@@ -1,15 +1,18 @@
 #pragma once
 // The fit dock: one row per fitted segment (frames, state, errors, loss, time; queued and
-// running fits too) and the buttons that act on the fits. Thin: the FitController fills the
-// rows and handles the requests.
+// running fits too), the buttons that act on the fits and the preset picker (built-in
+// presets, a preset file, "From file..."). Thin: the FitController fills the rows and the
+// presets and handles the requests.
 
 #include <QString>
+#include <QStringList>
 #include <QWidget>
 #include <vector>
 
 class QTreeWidget;
 class QPushButton;
 class QLabel;
+class QComboBox;
 
 namespace s4d::ui {
 
@@ -34,6 +37,9 @@ class FitPanel : public QWidget {
   void selectKey(const QString& key);
   void setStatus(const QString& text);
   QString status() const;
+  // The picker lists `builtins`, then `current` when it is a file, then "From file...".
+  void setPresets(const QStringList& builtins, const QString& current);
+  QString currentPreset() const;  // a built-in name or a file path
 
  signals:
   void fitRequested();
@@ -41,6 +47,8 @@ class FitPanel : public QWidget {
   void rejectRequested(const QString& key);
   void cancelRequested();
   void selectionChanged(const QString& key);
+  void presetChosen(const QString& nameOrFile);
+  void presetFileRequested();  // "From file..." picked: the controller asks for the file
 
  private:
   void updateButtons();
@@ -48,6 +56,7 @@ class FitPanel : public QWidget {
   QTreeWidget* tree_;
   QPushButton *fit_, *accept_, *reject_, *cancel_;
   QLabel* status_;
+  QComboBox* preset_;
   std::vector<FitPanelRow> rows_;
 };
 
