@@ -254,7 +254,8 @@ void ReviewPanesController::refreshClocksAndLanes() {
 }
 
 void ReviewPanesController::refreshCalibration() {
-  std::optional<CameraIntrinsics> camera = extras_->overlay ? extras_->overlay->camera : std::nullopt;
+  std::optional<CameraIntrinsics> camera =
+      extras_->overlay ? extras_->overlay->camera : std::nullopt;
   Eigen::Matrix4d lidarToCamera = Eigen::Matrix4d::Identity();
   if (extras_->overlay) lidarToCamera = extras_->overlay->lidarToCamera;
   if (project_) {
@@ -271,12 +272,13 @@ void ReviewPanesController::refreshCalibration() {
                        lidarToCamera != lidarToCamera_;
   camera_ = camera;
   lidarToCamera_ = lidarToCamera;
-  if (changed) requestOverlay();
   // The 3D view's frustum uses the same calibration as the overlays.
   view_->sceneLayers()->setCalibration(camera_, lidarToCamera_);
+  if (changed) requestOverlay();
 }
 
 void ReviewPanesController::refreshAcceptedFit() {
+  if (fittedBodyOwner_) return;  // the owner shows the accepted fits with its preview
   SceneLayersController* layers = view_->sceneLayers();
   const SceneLayerData* data = layers->data();
   if (!data || !project_) {
@@ -307,12 +309,13 @@ void ReviewPanesController::fillPlots() {
       for (std::size_t i = 0; i < t.size(); ++i) m[i] = clock.toMaster(t[i]);
       return m;
     };
-    plots_->setPlot(ui::Plot{"imu.feet",
-                             tr("IMU feet (m)"),
-                             {{tr("left"), QColor(120, 200, 255), toMaster(extras_->imuLeftFoot.times),
-                               extras_->imuLeftFoot.values},
-                              {tr("right"), QColor(255, 160, 90),
-                               toMaster(extras_->imuRightFoot.times), extras_->imuRightFoot.values}}});
+    plots_->setPlot(
+        ui::Plot{"imu.feet",
+                 tr("IMU feet (m)"),
+                 {{tr("left"), QColor(120, 200, 255), toMaster(extras_->imuLeftFoot.times),
+                   extras_->imuLeftFoot.values},
+                  {tr("right"), QColor(255, 160, 90), toMaster(extras_->imuRightFoot.times),
+                   extras_->imuRightFoot.values}}});
   } else if (!extras_->leftFoot.times.empty()) {
     plots_->setPlot(ui::Plot{
         "imu.feet",

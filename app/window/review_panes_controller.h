@@ -66,6 +66,10 @@ class ReviewPanesController : public QObject {
   const std::optional<CameraIntrinsics>& overlayCamera() const { return camera_; }
   const Eigen::Matrix4d& overlayLidarToCamera() const { return lidarToCamera_; }
 
+  // Another controller (the FitController) owns the fitted body shown in the 3D view: this
+  // one stops setting it. Without an owner it shows the accepted fits itself.
+  void setFittedBodyOwner(QObject* owner) { fittedBodyOwner_ = owner; }
+
   // Moves the playhead to the next / previous item of the timeline's selected lane.
   void jumpToItem(int direction);
   void waitForOverlayIdle();  // tests only
@@ -110,6 +114,7 @@ class ReviewPanesController : public QObject {
   std::optional<CameraIntrinsics> camera_;
   Eigen::Matrix4d lidarToCamera_ = Eigen::Matrix4d::Identity();
   std::string acceptedFitSignature_;
+  QPointer<QObject> fittedBodyOwner_;  // non-null: refreshAcceptedFit leaves the body to it
 };
 
 }  // namespace s4d::app
