@@ -167,4 +167,8 @@ bool TrajectoryLayer::visible() const {
   return visible_;
 }
 
+vtkScalarBarActor* TrajectoryLayer::scalarBar() const {
+  return bar_;
+}
+
 }  // namespace s4d::ui
