@@ -61,14 +61,14 @@ Eigen::Isometry3d trueLidarToCamera() {
   return c;
 }
 
-struct Fixture : ::testing::Test {
+struct CalibrationSessionTest : ::testing::Test {
   test::TempDir dir{"calibsession"};
   ProjectStore store{dir.path() / "p.s4dproj"};
   UndoStack undo{store};
   CalibrationSession session{store,
                              [this](std::unique_ptr<Command> c) { undo.push(std::move(c)); }};
   Trajectory traj;
-  Fixture() {
+  CalibrationSessionTest() {
     for (int i = 0; i < 10; ++i)
       traj.push_back(timedPose(0.05 * i, pose(0.1 * i, 0.02, {0.3 * i, 0.1 * i, 1.5})));
   }
@@ -90,7 +90,7 @@ struct Fixture : ::testing::Test {
   }
 };
 
-TEST_F(Fixture, PairsOfOneFrameGiveTheTrueExtrinsicsAndTheSolverOfThePnpCommand) {
+TEST_F(CalibrationSessionTest, PairsOfOneFrameGiveTheTrueExtrinsicsAndTheSolverOfThePnpCommand) {
   std::mt19937 rng(3);
   for (int i = 0; i < 12; ++i) pick(4, rng, 1.0);
   ASSERT_EQ(session.pairs().size(), 12u);
@@ -112,7 +112,7 @@ TEST_F(Fixture, PairsOfOneFrameGiveTheTrueExtrinsicsAndTheSolverOfThePnpCommand)
             1e-12);
 }
 
-TEST_F(Fixture, PairsOfSeveralFramesFollowTheSensor) {
+TEST_F(CalibrationSessionTest, PairsOfSeveralFramesFollowTheSensor) {
   std::mt19937 rng(5);
   for (int f : {2, 2, 2, 2, 2, 6, 6, 6, 9, 9, 9, 9, 9}) pick(f, rng, 0.5);
   const CalibSolve s = session.solve(camera(), traj, PnpMethod::EpnpLm);
@@ -122,7 +122,7 @@ TEST_F(Fixture, PairsOfSeveralFramesFollowTheSensor) {
   EXPECT_EQ(s.result.inlierCount, 13);
 }
 
-TEST_F(Fixture, StoredExtrinsicsUndoToThePreviousValue) {
+TEST_F(CalibrationSessionTest, StoredExtrinsicsUndoToThePreviousValue) {
   std::mt19937 rng(7);
   for (int i = 0; i < 8; ++i) pick(1, rng, 0.3);
   const std::size_t steps = undo.count();
@@ -148,7 +148,7 @@ TEST_F(Fixture, StoredExtrinsicsUndoToThePreviousValue) {
   EXPECT_FALSE(store.get(ak::kExtrinsics, "lidar2cam"));
 }
 
-TEST_F(Fixture, AddReplaceDeleteAreOneUndoStepEach) {
+TEST_F(CalibrationSessionTest, AddReplaceDeleteAreOneUndoStepEach) {
   const std::string a = session.addPair(10, 2, {100, 200}, {1, 2, 3});
   const std::string b = session.addPair(11, 2, {300, 400}, {4, 5, 6});
   EXPECT_EQ(undo.count(), 2u);
@@ -175,7 +175,7 @@ TEST_F(Fixture, AddReplaceDeleteAreOneUndoStepEach) {
   EXPECT_EQ(session.addPair(0, 0, {1, 1}, {1, 1, 1}), "1");
 }
 
-TEST_F(Fixture, BadPicksAndTooFewOrCollinearPairsAreRefusedWithNothingStored) {
+TEST_F(CalibrationSessionTest, BadPicksAndTooFewOrCollinearPairsAreRefusedWithNothingStored) {
   const double nan = std::nan("");
   EXPECT_THROW(session.addPair(0, 0, {nan, 1}, {1, 2, 3}), InvalidArgument);
   EXPECT_THROW(session.addPair(0, 0, {1, 1}, {1, nan, 3}), InvalidArgument);
@@ -203,7 +203,7 @@ TEST_F(Fixture, BadPicksAndTooFewOrCollinearPairsAreRefusedWithNothingStored) {
   EXPECT_FALSE(store.get(ak::kExtrinsics, "lidar2cam"));
 }
 
-TEST_F(Fixture, GroundPlaneStoredEditedAndUndone) {
+TEST_F(CalibrationSessionTest, GroundPlaneStoredEditedAndUndone) {
   PointCloud cloud;
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(-5, 5);
@@ -235,7 +235,7 @@ TEST_F(Fixture, GroundPlaneStoredEditedAndUndone) {
   EXPECT_THROW(session.setGroundHeight(0), InvalidArgument);
 }
 
-TEST_F(Fixture, ImuToWorldFromFramesWithBothPositions) {
+TEST_F(CalibrationSessionTest, ImuToWorldFromFramesWithBothPositions) {
   const double yaw = 0.3;
   const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d t(1.0, -2.0, 0.1);
