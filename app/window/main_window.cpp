@@ -22,8 +22,8 @@
 #include "app/window/evaluation_controller.h"
 #include "app/window/export_controller.h"
 #include "app/window/fit_controller.h"
-#include "app/window/review_panes_controller.h"
 #include "app/window/plugin_controller.h"
+#include "app/window/review_panes_controller.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "app/window/shortcuts_dialog.h"
@@ -54,26 +54,31 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   createActions();
   createMenus();
   actions_->loadUserShortcuts();
-  sequenceView_ = new SequenceViewController(
-      StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_, findChild<ui::LayerPanel*>("layerPanel")},
-      this);
+  sequenceView_ =
+      new SequenceViewController(StudioPanes{viewport_, videoPane_, timeline_, inspector_,
+                                             playback_, findChild<ui::LayerPanel*>("layerPanel")},
+                                 this);
   sequenceView_->sceneLayers()->registerActions(*actions_);
   actions_->loadUserShortcuts();  // again, for the layer actions just added
   connect(sequenceView_->sceneLayers(), &SceneLayersController::statusMessage, this,
           [this](const QString& text, int ms) { statusBar()->showMessage(text, ms); });
-  reviewPanes_ = new ReviewPanesController(this, actions_, jobs_, sequenceView_,
-                                           StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
+  reviewPanes_ = new ReviewPanesController(
+      this, actions_, jobs_, sequenceView_,
+      StudioPanes{viewport_, videoPane_, timeline_, inspector_, playback_});
   new ExportController(this);      // File > Export Sequence... (Ctrl+E)
   new EvaluationController(this);  // Review > Evaluate against ground truth, Evaluation dock
   new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
-  new TrackEditController(this);   // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
-  new SyncController(this);        // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
-  new CalibrationController(this);  // Calibration dock and menu: pick pairs Ctrl+K, solve Ctrl+Shift+K
-  new CaptureController(this);     // Capture menu: map, trajectory check, detection, BVH to SMPL
+  new TrackEditController(
+      this);                 // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
+  new SyncController(this);  // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
+  new CalibrationController(
+      this);                    // Calibration dock and menu: pick pairs Ctrl+K, solve Ctrl+Shift+K
+  new CaptureController(this);  // Capture menu: map, trajectory check, detection, BVH to SMPL
   // The review docks share one tab group beside the plots: stacked, their minimum heights
   // made the window taller than a laptop screen and pushed the timeline off it.
   if (auto* plots = findChild<QDockWidget*>("plotDock")) {
-    for (const char* name : {"fitDock", "evaluationDock", "tracksDock", "syncDock", "calibrationDock"})
+    for (const char* name :
+         {"fitDock", "evaluationDock", "tracksDock", "syncDock", "calibrationDock"})
       if (auto* d = findChild<QDockWidget*>(name)) tabifyDockWidget(plots, d);
     plots->raise();
   }
@@ -85,16 +90,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addPermanentWidget(projectLabel_);
   onProjectChanged();
   connect(playback_, &ui::PlaybackController::currentFrameChanged, this, [this](int f, double t) {
-    frameLabel_->setText(tr("frame %1 / %2   t = %3 s").arg(f).arg(playback_->frameCount()).arg(t, 0, 'f', 3));
+    frameLabel_->setText(
+        tr("frame %1 / %2   t = %3 s").arg(f).arg(playback_->frameCount()).arg(t, 0, 'f', 3));
   });
   connect(videoPane_, &ui::VideoPane::pixelHovered, this, [this](QPointF p, QColor c) {
-    statusBar()->showMessage(tr("pixel (%1, %2)  rgb %3 %4 %5").arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1)
-                                 .arg(c.red()).arg(c.green()).arg(c.blue()), 2000);
+    statusBar()->showMessage(tr("pixel (%1, %2)  rgb %3 %4 %5")
+                                 .arg(p.x(), 0, 'f', 1)
+                                 .arg(p.y(), 0, 'f', 1)
+                                 .arg(c.red())
+                                 .arg(c.green())
+                                 .arg(c.blue()),
+                             2000);
   });
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());
-  statusBar()->showMessage(tr("3D view: %1").arg(ui::ViewportWidget::backendName(viewport_->backend())), 5000);
+  statusBar()->showMessage(
+      tr("3D view: %1").arg(ui::ViewportWidget::backendName(viewport_->backend())), 5000);
 }
 
 MainWindow::~MainWindow() {
@@ -105,7 +117,8 @@ MainWindow::~MainWindow() {
 void MainWindow::createPanes() {
   viewport_ = new ui::ViewportWidget(this);
   setCentralWidget(viewport_);
-  auto dock = [this](const QString& title, const QString& name, QWidget* w, Qt::DockWidgetArea area) {
+  auto dock = [this](const QString& title, const QString& name, QWidget* w,
+                     Qt::DockWidgetArea area) {
     auto* d = new QDockWidget(title, this);
     d->setObjectName(name);
     d->setWidget(w);
@@ -127,72 +140,104 @@ void MainWindow::createPanes() {
 
 void MainWindow::createActions() {
   auto* a = actions_;
-  connect(a->add("file.open", tr("&Open Sequence..."), tr("File"), QKeySequence::Open), &QAction::triggered, this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open a SLOPER4D sequence folder"));
-    if (!dir.isEmpty()) openSequence(dir);
-  });
-  connect(a->add("file.demo", tr("Open &Demo Sequence"), tr("File"), QKeySequence(tr("Ctrl+Shift+D"))),
-          &QAction::triggered, this, &MainWindow::openDemo);
-  connect(a->add("file.quit", tr("&Quit"), tr("File"), QKeySequence::Quit), &QAction::triggered, this, &QWidget::close);
-
-  connect(a->add("edit.undo", tr("&Undo"), tr("Edit"), QKeySequence::Undo), &QAction::triggered, this, [this] {
-    if (project_) project_->undo();
-  });
-  connect(a->add("edit.redo", tr("&Redo"), tr("Edit"), QKeySequence(tr("Ctrl+Shift+Z"))), &QAction::triggered, this, [this] {
-    if (project_) project_->redo();
-  });
-  connect(a->add("review.bookmark", tr("Toggle bookmark at playhead"), tr("Review"), QKeySequence(Qt::Key_B)),
+  connect(a->add("file.open", tr("&Open Sequence..."), tr("File"), QKeySequence::Open),
           &QAction::triggered, this, [this] {
-            if (!project_) return showError(tr("No project"), tr("Open a sequence with a writable project to add bookmarks."));
+            const QString dir =
+                QFileDialog::getExistingDirectory(this, tr("Open a SLOPER4D sequence folder"));
+            if (!dir.isEmpty()) openSequence(dir);
+          });
+  connect(
+      a->add("file.demo", tr("Open &Demo Sequence"), tr("File"), QKeySequence(tr("Ctrl+Shift+D"))),
+      &QAction::triggered, this, &MainWindow::openDemo);
+  connect(a->add("file.quit", tr("&Quit"), tr("File"), QKeySequence::Quit), &QAction::triggered,
+          this, &QWidget::close);
+
+  connect(a->add("edit.undo", tr("&Undo"), tr("Edit"), QKeySequence::Undo), &QAction::triggered,
+          this, [this] {
+            if (project_) project_->undo();
+          });
+  connect(a->add("edit.redo", tr("&Redo"), tr("Edit"), QKeySequence(tr("Ctrl+Shift+Z"))),
+          &QAction::triggered, this, [this] {
+            if (project_) project_->redo();
+          });
+  connect(a->add("review.bookmark", tr("Toggle bookmark at playhead"), tr("Review"),
+                 QKeySequence(Qt::Key_B)),
+          &QAction::triggered, this, [this] {
+            if (!project_)
+              return showError(tr("No project"),
+                               tr("Open a sequence with a writable project to add bookmarks."));
             try {
               project_->toggleBookmark(playback_->currentFrame(), playback_->currentTime());
             } catch (const std::exception& e) {
               showError(tr("Cannot save the bookmark"), QString::fromUtf8(e.what()));
             }
           });
-  connect(a->add("review.nextBookmark", tr("Next bookmark"), tr("Review"), QKeySequence(Qt::Key_N)), &QAction::triggered,
-          this, [this] { jumpToBookmark(+1); });
-  connect(a->add("review.prevBookmark", tr("Previous bookmark"), tr("Review"), QKeySequence(tr("Shift+N"))),
+  connect(a->add("review.nextBookmark", tr("Next bookmark"), tr("Review"), QKeySequence(Qt::Key_N)),
+          &QAction::triggered, this, [this] { jumpToBookmark(+1); });
+  connect(a->add("review.prevBookmark", tr("Previous bookmark"), tr("Review"),
+                 QKeySequence(tr("Shift+N"))),
           &QAction::triggered, this, [this] { jumpToBookmark(-1); });
 
   auto* pb = playback_;
-  connect(a->add("play.toggle", tr("Play / Pause"), tr("Playback"), QKeySequence(Qt::Key_Space)), &QAction::triggered, pb,
-          &ui::PlaybackController::togglePlay);
-  connect(a->add("play.next", tr("Next frame"), tr("Playback"), QKeySequence(Qt::Key_F)), &QAction::triggered, pb, [pb] { pb->step(1); });
-  connect(a->add("play.prev", tr("Previous frame"), tr("Playback"), QKeySequence(Qt::Key_D)), &QAction::triggered, pb, [pb] { pb->step(-1); });
+  connect(a->add("play.toggle", tr("Play / Pause"), tr("Playback"), QKeySequence(Qt::Key_Space)),
+          &QAction::triggered, pb, &ui::PlaybackController::togglePlay);
+  connect(a->add("play.next", tr("Next frame"), tr("Playback"), QKeySequence(Qt::Key_F)),
+          &QAction::triggered, pb, [pb] { pb->step(1); });
+  connect(a->add("play.prev", tr("Previous frame"), tr("Playback"), QKeySequence(Qt::Key_D)),
+          &QAction::triggered, pb, [pb] { pb->step(-1); });
   a->action("play.next")->setShortcuts({QKeySequence(Qt::Key_F), QKeySequence(Qt::Key_Right)});
   a->action("play.prev")->setShortcuts({QKeySequence(Qt::Key_D), QKeySequence(Qt::Key_Left)});
-  connect(a->add("play.next10", tr("Forward 10 frames"), tr("Playback"), QKeySequence(tr("Shift+F"))), &QAction::triggered, pb, [pb] { pb->step(10); });
-  connect(a->add("play.prev10", tr("Back 10 frames"), tr("Playback"), QKeySequence(tr("Shift+D"))), &QAction::triggered, pb, [pb] { pb->step(-10); });
-  a->action("play.next10")->setShortcuts({QKeySequence(tr("Shift+F")), QKeySequence(tr("Shift+Right"))});
-  a->action("play.prev10")->setShortcuts({QKeySequence(tr("Shift+D")), QKeySequence(tr("Shift+Left"))});
-  connect(a->add("play.start", tr("First frame"), tr("Playback"), QKeySequence(Qt::Key_Home)), &QAction::triggered, pb, &ui::PlaybackController::goToStart);
-  connect(a->add("play.end", tr("Last frame"), tr("Playback"), QKeySequence(Qt::Key_End)), &QAction::triggered, pb, &ui::PlaybackController::goToEnd);
-  connect(a->add("play.goto", tr("Go to frame..."), tr("Playback"), QKeySequence(tr("Ctrl+G"))), &QAction::triggered, this, &MainWindow::goToFrameDialog);
-  connect(a->add("play.faster", tr("Faster"), tr("Playback"), QKeySequence(Qt::Key_BracketRight)), &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() * 2); });
-  connect(a->add("play.slower", tr("Slower"), tr("Playback"), QKeySequence(Qt::Key_BracketLeft)), &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() / 2); });
+  connect(
+      a->add("play.next10", tr("Forward 10 frames"), tr("Playback"), QKeySequence(tr("Shift+F"))),
+      &QAction::triggered, pb, [pb] { pb->step(10); });
+  connect(a->add("play.prev10", tr("Back 10 frames"), tr("Playback"), QKeySequence(tr("Shift+D"))),
+          &QAction::triggered, pb, [pb] { pb->step(-10); });
+  a->action("play.next10")
+      ->setShortcuts({QKeySequence(tr("Shift+F")), QKeySequence(tr("Shift+Right"))});
+  a->action("play.prev10")
+      ->setShortcuts({QKeySequence(tr("Shift+D")), QKeySequence(tr("Shift+Left"))});
+  connect(a->add("play.start", tr("First frame"), tr("Playback"), QKeySequence(Qt::Key_Home)),
+          &QAction::triggered, pb, &ui::PlaybackController::goToStart);
+  connect(a->add("play.end", tr("Last frame"), tr("Playback"), QKeySequence(Qt::Key_End)),
+          &QAction::triggered, pb, &ui::PlaybackController::goToEnd);
+  connect(a->add("play.goto", tr("Go to frame..."), tr("Playback"), QKeySequence(tr("Ctrl+G"))),
+          &QAction::triggered, this, &MainWindow::goToFrameDialog);
+  connect(a->add("play.faster", tr("Faster"), tr("Playback"), QKeySequence(Qt::Key_BracketRight)),
+          &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() * 2); });
+  connect(a->add("play.slower", tr("Slower"), tr("Playback"), QKeySequence(Qt::Key_BracketLeft)),
+          &QAction::triggered, pb, [pb] { pb->setSpeed(pb->speed() / 2); });
 
   auto* vp = viewport_;
-  connect(a->add("view.reset", tr("Fit to data"), tr("View"), QKeySequence(tr("Ctrl+0"))), &QAction::triggered, vp, &ui::ViewportWidget::resetCamera);
-  connect(a->add("view.top", tr("Top view"), tr("View"), QKeySequence(tr("Ctrl+1"))), &QAction::triggered, vp,
+  connect(a->add("view.reset", tr("Fit to data"), tr("View"), QKeySequence(tr("Ctrl+0"))),
+          &QAction::triggered, vp, &ui::ViewportWidget::resetCamera);
+  connect(a->add("view.top", tr("Top view"), tr("View"), QKeySequence(tr("Ctrl+1"))),
+          &QAction::triggered, vp,
           [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Top); });
-  connect(a->add("view.front", tr("Front view"), tr("View"), QKeySequence(tr("Ctrl+2"))), &QAction::triggered, vp,
+  connect(a->add("view.front", tr("Front view"), tr("View"), QKeySequence(tr("Ctrl+2"))),
+          &QAction::triggered, vp,
           [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Front); });
-  connect(a->add("view.side", tr("Side view"), tr("View"), QKeySequence(tr("Ctrl+3"))), &QAction::triggered, vp,
+  connect(a->add("view.side", tr("Side view"), tr("View"), QKeySequence(tr("Ctrl+3"))),
+          &QAction::triggered, vp,
           [vp] { vp->setViewDirection(ui::ViewportWidget::ViewDirection::Side); });
-  connect(a->add("timeline.all", tr("Show whole timeline"), tr("View"), QKeySequence(tr("Ctrl+Shift+0"))), &QAction::triggered,
-          timeline_, &ui::TimelineWidget::showAll);
-  connect(a->add("jobs.cancel", tr("Cancel running jobs"), tr("Jobs"), QKeySequence(Qt::Key_Escape)), &QAction::triggered,
-          jobs_, &JobRunner::cancelAll);
-  connect(a->add("help.shortcuts", tr("Keyboard shortcuts"), tr("Help"), QKeySequence(Qt::Key_F1)), &QAction::triggered, this, [this] {
-    auto* d = new ShortcutsDialog(actions_, this);
-    d->setAttribute(Qt::WA_DeleteOnClose);
-    d->open();
-  });
-  a->action("help.shortcuts")->setShortcuts({QKeySequence(Qt::Key_F1), QKeySequence(Qt::Key_Question)});
+  connect(a->add("timeline.all", tr("Show whole timeline"), tr("View"),
+                 QKeySequence(tr("Ctrl+Shift+0"))),
+          &QAction::triggered, timeline_, &ui::TimelineWidget::showAll);
+  connect(
+      a->add("jobs.cancel", tr("Cancel running jobs"), tr("Jobs"), QKeySequence(Qt::Key_Escape)),
+      &QAction::triggered, jobs_, &JobRunner::cancelAll);
+  connect(a->add("help.shortcuts", tr("Keyboard shortcuts"), tr("Help"), QKeySequence(Qt::Key_F1)),
+          &QAction::triggered, this, [this] {
+            auto* d = new ShortcutsDialog(actions_, this);
+            d->setAttribute(Qt::WA_DeleteOnClose);
+            d->open();
+          });
+  a->action("help.shortcuts")
+      ->setShortcuts({QKeySequence(Qt::Key_F1), QKeySequence(Qt::Key_Question)});
   connect(a->add("help.about", tr("About"), tr("Help")), &QAction::triggered, this, [this] {
-    QMessageBox::about(this, tr("About SLOPER4D Studio"),
-                       tr("SLOPER4D Studio %1\nAnnotation and review of scene-aware 4D human capture.").arg(S4D_VERSION_STRING));
+    QMessageBox::about(
+        this, tr("About SLOPER4D Studio"),
+        tr("SLOPER4D Studio %1\nAnnotation and review of scene-aware 4D human capture.")
+            .arg(S4D_VERSION_STRING));
   });
 }
 
@@ -214,19 +259,22 @@ void MainWindow::createMenus() {
   edit->addAction(a->action("edit.redo"));
   QMenu* review = menuBar()->addMenu(tr("&Review"));
   review->setObjectName("reviewMenu");
-  for (const char* id : {"review.bookmark", "review.prevBookmark", "review.nextBookmark"}) review->addAction(a->action(id));
+  for (const char* id : {"review.bookmark", "review.prevBookmark", "review.nextBookmark"})
+    review->addAction(a->action(id));
   QMenu* play = menuBar()->addMenu(tr("&Playback"));
-  for (const char* id : {"play.toggle", "play.prev", "play.next", "play.prev10", "play.next10", "play.start", "play.end",
-                         "play.goto", "play.slower", "play.faster"})
+  for (const char* id : {"play.toggle", "play.prev", "play.next", "play.prev10", "play.next10",
+                         "play.start", "play.end", "play.goto", "play.slower", "play.faster"})
     play->addAction(a->action(id));
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName("viewMenu");
-  for (const char* id : {"view.reset", "view.top", "view.front", "view.side", "timeline.all"}) view->addAction(a->action(id));
+  for (const char* id : {"view.reset", "view.top", "view.front", "view.side", "timeline.all"})
+    view->addAction(a->action(id));
   view->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
   QMenu* jobs = menuBar()->addMenu(tr("&Jobs"));
   jobs->addAction(a->action("jobs.cancel"));
-  auto* plugins = new PluginController(this, {menuBar()->addMenu(tr("P&lugins")), importMenu, exportMenu});
+  auto* plugins =
+      new PluginController(this, {menuBar()->addMenu(tr("P&lugins")), importMenu, exportMenu});
   connect(plugins, &PluginController::sequenceFilesChanged, this, &MainWindow::openSequence);
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(a->action("help.shortcuts"));
@@ -257,9 +305,9 @@ void MainWindow::openSequence(const QString& folder) {
         result->sequence = Sequence::open(path, options, &seqJob);
         job.reportProgress(0.6, "opening the project");
         try {
-          result->project = ProjectSession::open(projectOverride.empty()
-                                                     ? result->sequence->layout().defaultProjectFile()
-                                                     : projectOverride);
+          result->project = ProjectSession::open(
+              projectOverride.empty() ? result->sequence->layout().defaultProjectFile()
+                                      : projectOverride);
           result->project->moveToThread(guiThread);
         } catch (const std::exception& e) {
           result->projectProblem = QString::fromUtf8(e.what());
@@ -282,15 +330,20 @@ void MainWindow::openSequence(const QString& folder) {
         ui::InspectorPanel::Rows rows;
         for (const auto& summary : result->sequence->summaries()) {
           StreamSummary s = summary;
-          if (s.name == "video" && result->video) s.count = static_cast<std::size_t>(result->video->info().frameCount);
-          if (s.name == "video" && !result->videoProblem.isEmpty()) s.problems.push_back(result->videoProblem.toStdString());
-          rows.emplace_back(QString::fromStdString(s.name),
-                            s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
-                                            (s.problems.empty() ? QString() : tr(" (%1 problems)").arg(s.problems.size()))
-                                      : tr("missing"));
+          if (s.name == "video" && result->video)
+            s.count = static_cast<std::size_t>(result->video->info().frameCount);
+          if (s.name == "video" && !result->videoProblem.isEmpty())
+            s.problems.push_back(result->videoProblem.toStdString());
+          rows.emplace_back(
+              QString::fromStdString(s.name),
+              s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
+                              (s.problems.empty() ? QString()
+                                                  : tr(" (%1 problems)").arg(s.problems.size()))
+                        : tr("missing"));
         }
         inspector_->setSection(tr("Sequence"), rows);
-        setWindowTitle(tr("%1 - SLOPER4D Studio").arg(QString::fromStdString(result->sequence->name())));
+        setWindowTitle(
+            tr("%1 - SLOPER4D Studio").arg(QString::fromStdString(result->sequence->name())));
         rememberRecent(folder);
         statusBar()->showMessage(tr("Opened %1").arg(folder), 5000);
         emit sequenceOpened(folder);
@@ -308,7 +361,8 @@ void MainWindow::openDemo() {
     return;
   }
   jobs_->submit(
-      tr("Generating the demo sequence"), [](JobContext& job) { generateDemoSequence(demoSequenceDir(), job); },
+      tr("Generating the demo sequence"),
+      [](JobContext& job) { generateDemoSequence(demoSequenceDir(), job); },
       [this, dir] { openSequence(dir); },
       [this](const QString& message, bool cancelled) {
         if (!cancelled) showError(tr("Cannot generate the demo"), message);
@@ -318,11 +372,14 @@ void MainWindow::openDemo() {
 
 void MainWindow::setProject(std::unique_ptr<ProjectSession> project, const QString& problem) {
   project_ = std::move(project);
-  if (project_) connect(project_.get(), &ProjectSession::changed, this, &MainWindow::onProjectChanged);
+  if (project_)
+    connect(project_.get(), &ProjectSession::changed, this, &MainWindow::onProjectChanged);
   reviewPanes_->setProject(project_.get());
   if (!problem.isEmpty())
-    showError(tr("The project cannot be opened"),
-              tr("%1\n\nThe sequence is open for viewing; edits are disabled so nothing can be lost.").arg(problem));
+    showError(
+        tr("The project cannot be opened"),
+        tr("%1\n\nThe sequence is open for viewing; edits are disabled so nothing can be lost.")
+            .arg(problem));
   onProjectChanged();
 }
 
@@ -332,8 +389,12 @@ void MainWindow::onProjectChanged() {
   const bool can = project_ != nullptr;
   undo->setEnabled(can && project_->undoStack().canUndo());
   redo->setEnabled(can && project_->undoStack().canRedo());
-  undo->setText(undo->isEnabled() ? tr("&Undo %1").arg(QString::fromStdString(project_->undoStack().undoText())) : tr("&Undo"));
-  redo->setText(redo->isEnabled() ? tr("&Redo %1").arg(QString::fromStdString(project_->undoStack().redoText())) : tr("&Redo"));
+  undo->setText(undo->isEnabled()
+                    ? tr("&Undo %1").arg(QString::fromStdString(project_->undoStack().undoText()))
+                    : tr("&Undo"));
+  redo->setText(redo->isEnabled()
+                    ? tr("&Redo %1").arg(QString::fromStdString(project_->undoStack().redoText()))
+                    : tr("&Redo"));
   actions_->action("review.bookmark")->setEnabled(can);
   if (!can) {
     projectLabel_->setText(tr("no project (read only)"));
@@ -347,7 +408,8 @@ void MainWindow::onProjectChanged() {
   std::vector<double> times;
   const auto& frameTimes = playback_->frameTimes();
   for (int f : project_->bookmarkFrames())
-    if (f >= 0 && f < static_cast<int>(frameTimes.size())) times.push_back(frameTimes[static_cast<std::size_t>(f)]);
+    if (f >= 0 && f < static_cast<int>(frameTimes.size()))
+      times.push_back(frameTimes[static_cast<std::size_t>(f)]);
   sequenceView_->setBookmarks(std::move(times));
 }
 
@@ -393,8 +455,8 @@ void MainWindow::rebuildRecentMenu() {
 void MainWindow::goToFrameDialog() {
   bool ok = false;
   const int n = std::max(1, playback_->frameCount());
-  const int f = QInputDialog::getInt(this, tr("Go to frame"), tr("Frame (0 to %1):").arg(n - 1), playback_->currentFrame(), 0,
-                                     n - 1, 1, &ok);
+  const int f = QInputDialog::getInt(this, tr("Go to frame"), tr("Frame (0 to %1):").arg(n - 1),
+                                     playback_->currentFrame(), 0, n - 1, 1, &ok);
   if (ok) playback_->setCurrentFrame(f);
 }
 

@@ -68,8 +68,8 @@ int runBvh2Smpl(CommandContext& ctx) {
     nlohmann::json joints = nlohmann::json::object();
     for (int j = 0; j < mocap::kSmplJointCount; ++j)
       joints[mocap::kSmplJointNames[j]] = converted.sourceJoints[j].empty()
-                                               ? nlohmann::json(nullptr)
-                                               : nlohmann::json(converted.sourceJoints[j]);
+                                              ? nlohmann::json(nullptr)
+                                              : nlohmann::json(converted.sourceJoints[j]);
     nlohmann::json j = {{"bvh", bvhPath.string()},
                         {"out", out.string()},
                         {"skeleton", r.map.family},

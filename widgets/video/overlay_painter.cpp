@@ -64,9 +64,9 @@ void paintOverlay(QPainter& p, const overlay::FrameOverlay& o, const OverlayPain
   p.setFont(font);
   for (const auto& b : o.boxes) {
     if (b.trackId >= 0 && b.trackId == opt.hiddenTrack) continue;
-    const bool white = b.trackId >= 0 && std::find(opt.highlightedTracks.begin(),
-                                                   opt.highlightedTracks.end(),
-                                                   b.trackId) != opt.highlightedTracks.end();
+    const bool white =
+        b.trackId >= 0 && std::find(opt.highlightedTracks.begin(), opt.highlightedTracks.end(),
+                                    b.trackId) != opt.highlightedTracks.end();
     QPen pen(white ? QColor(255, 255, 255) : toQColor(b.colour));
     pen.setWidthF((b.performer ? 2 * opt.boxWidth : opt.boxWidth) * k);
     p.setPen(pen);

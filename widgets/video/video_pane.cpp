@@ -92,8 +92,10 @@ void VideoPane::setEditableTrack(int trackId, bool performer, std::map<int, Box2
 void VideoPane::setDrawMode(bool on) {
   if (on == drawMode_) return;
   drawMode_ = on;
-  if (on) setCursor(Qt::CrossCursor);
-  else unsetCursor();
+  if (on)
+    setCursor(Qt::CrossCursor);
+  else
+    unsetCursor();
   emit drawModeChanged(on);
 }
 
@@ -244,7 +246,8 @@ void VideoPane::mouseMoveEvent(QMouseEvent* e) {
   }
   updateHoverCursor(e->position());
   const QPointF px = imagePointAt(e->position());
-  if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() && px.y() < image_.height()) {
+  if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() &&
+      px.y() < image_.height()) {
     hoverPixel_ = px;
     hoverColour_ = image_.pixelColor(static_cast<int>(px.x()), static_cast<int>(px.y()));
     emit pixelHovered(px, hoverColour_);
@@ -273,8 +276,8 @@ void VideoPane::mouseReleaseEvent(QMouseEvent* e) {
   }
   if (click && e->button() == Qt::LeftButton) {
     const QPointF px = imagePointAt(e->position());
-    if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() && px.y() < image_.height())
-    {
+    if (!image_.isNull() && px.x() >= 0 && px.y() >= 0 && px.x() < image_.width() &&
+        px.y() < image_.height()) {
       emit pixelClicked(px);
       emit pixelPicked(px.x(), px.y());
     }
@@ -301,7 +304,11 @@ void VideoPane::keyPressEvent(QKeyEvent* e) {
   QWidget::keyPressEvent(e);
 }
 
-void VideoPane::mouseDoubleClickEvent(QMouseEvent*) { fit(); }
-void VideoPane::resizeEvent(QResizeEvent*) { update(); }
+void VideoPane::mouseDoubleClickEvent(QMouseEvent*) {
+  fit();
+}
+void VideoPane::resizeEvent(QResizeEvent*) {
+  update();
+}
 
 }  // namespace s4d::ui
