@@ -39,7 +39,8 @@ fs::path pick(const std::vector<fs::path>& files, const std::string& hint, const
   for (const auto& f : files)
     if (!hint.empty() && f.filename().string().find(hint) != std::string::npos) return f;
   if (files.size() > 1)
-    notes.push_back(std::string("several ") + what + " files; using " + files.front().filename().string());
+    notes.push_back(std::string("several ") + what + " files; using " +
+                    files.front().filename().string());
   return files.front();
 }
 
@@ -57,14 +58,23 @@ SequenceLayout discoverSequence(const fs::path& rootIn) {
   auto& notes = l.notes;
 
   const fs::path lidar = l.root / "lidar_data";
-  if (fs::is_directory(lidar / "lidar_frames_rot", ec)) l.lidarFramesDir = lidar / "lidar_frames_rot";
-  else notes.push_back("no LiDAR frames (lidar_data/lidar_frames_rot/)");
-  if (fs::is_regular_file(lidar / "lidar_trajectory.txt", ec)) l.lidarTrajectory = lidar / "lidar_trajectory.txt";
-  else notes.push_back("no LiDAR trajectory (lidar_data/lidar_trajectory.txt)");
-  l.sceneMap = pick(filesIn(lidar, {".ply", ".pcd"}), "frames", "scene map", notes);
+  if (fs::is_directory(lidar / "lidar_frames_rot", ec))
+    l.lidarFramesDir = lidar / "lidar_frames_rot";
+  else
+    notes.push_back("no LiDAR frames (lidar_data/lidar_frames_rot/)");
+  if (fs::is_regular_file(lidar / "lidar_trajectory.txt", ec))
+    l.lidarTrajectory = lidar / "lidar_trajectory.txt";
+  else
+    notes.push_back("no LiDAR trajectory (lidar_data/lidar_trajectory.txt)");
+  // `map --mesh` writes <seq>_mesh.ply beside the map: a surface mesh is never the scene map.
+  auto mapFiles = filesIn(lidar, {".ply", ".pcd"});
+  std::erase_if(mapFiles,
+                [](const fs::path& f) { return f.filename().string().ends_with("_mesh.ply"); });
+  l.sceneMap = pick(mapFiles, "frames", "scene map", notes);
   if (l.sceneMap.empty()) notes.push_back("no scene map (lidar_data/*.ply)");
 
-  l.video = pick(filesIn(l.root / "rgb_data", {".mp4", ".mov", ".mkv", ".avi"}), l.name, "video", notes);
+  l.video =
+      pick(filesIn(l.root / "rgb_data", {".mp4", ".mov", ".mkv", ".avi"}), l.name, "video", notes);
   if (l.video.empty()) notes.push_back("no video (rgb_data/*.MP4)");
   l.mocapBvh = pick(filesIn(l.root / "mocap_data", {".bvh"}), "second", "BVH", notes);
   l.imuNpz = pick(filesIn(l.root / "mocap_data", {".npz"}), "", "IMU npz", notes);
@@ -72,21 +82,29 @@ SequenceLayout discoverSequence(const fs::path& rootIn) {
   const auto pkls = filesIn(l.root, {".pkl"});
   for (const auto& p : pkls) {
     const std::string n = p.filename().string();
-    if (n.size() >= 15 && n.compare(n.size() - 15, 15, "_labels_mask.pkl") == 0) l.labelsMask = p;
-    else if (n.size() >= 11 && n.compare(n.size() - 11, 11, "_labels.pkl") == 0) l.labels = p;
+    if (n.size() >= 15 && n.compare(n.size() - 15, 15, "_labels_mask.pkl") == 0)
+      l.labelsMask = p;
+    else if (n.size() >= 11 && n.compare(n.size() - 11, 11, "_labels.pkl") == 0)
+      l.labels = p;
   }
   if (l.labels.empty()) notes.push_back("no labels (<seq>_labels.pkl)");
-  if (fs::is_regular_file(l.root / "dataset_params.json", ec)) l.datasetParams = l.root / "dataset_params.json";
+  if (fs::is_regular_file(l.root / "dataset_params.json", ec))
+    l.datasetParams = l.root / "dataset_params.json";
 
   // Detections: <seq>_*coco*.json / <seq>_*mot*.txt beside the labels, or in detections/.
   auto withWord = [](std::vector<fs::path> files, const char* word) {
-    std::erase_if(files, [word](const fs::path& f) { return f.filename().string().find(word) == std::string::npos; });
+    std::erase_if(files, [word](const fs::path& f) {
+      return f.filename().string().find(word) == std::string::npos;
+    });
     return files;
   };
-  l.detectionsCoco = pick(withWord(filesIn(l.root, {".json"}), "coco"), "detections", "COCO detection", notes);
+  l.detectionsCoco =
+      pick(withWord(filesIn(l.root, {".json"}), "coco"), "detections", "COCO detection", notes);
   if (l.detectionsCoco.empty())
-    l.detectionsCoco = pick(filesIn(l.root / "detections", {".json"}), "coco", "COCO detection", notes);
-  l.detectionsMot = pick(withWord(filesIn(l.root, {".txt"}), "mot"), "tracks", "MOT detection", notes);
+    l.detectionsCoco =
+        pick(filesIn(l.root / "detections", {".json"}), "coco", "COCO detection", notes);
+  l.detectionsMot =
+      pick(withWord(filesIn(l.root, {".txt"}), "mot"), "tracks", "MOT detection", notes);
   if (l.detectionsMot.empty())
     l.detectionsMot = pick(filesIn(l.root / "detections", {".txt"}), "mot", "MOT detection", notes);
   if (fs::is_directory(l.root / "ground_truth", ec)) l.groundTruthDir = l.root / "ground_truth";

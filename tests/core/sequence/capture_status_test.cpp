@@ -75,5 +75,17 @@ TEST(CaptureStatus, LabelledSequenceNeedsNoDetectionsOrMotion) {
   EXPECT_TRUE(captureHints(l).empty());
 }
 
+// The mesh `map --mesh` writes sits beside the map in lidar_data/ and sorts before it here
+// ("a_mesh.ply" < "scene.pcd"): discovery must still take the map, never the mesh.
+TEST(SequenceLayout, TheSceneMeshIsNeverTakenForTheSceneMap) {
+  test::TempDir dir("layout_mesh");
+  const fs::path lidar = dir / "seq" / "lidar_data";
+  fs::create_directories(lidar);
+  std::ofstream(lidar / "a_mesh.ply") << "ply\n";
+  EXPECT_TRUE(discoverSequence(dir / "seq").sceneMap.empty());
+  std::ofstream(lidar / "scene.pcd") << "# .PCD\n";
+  EXPECT_EQ(discoverSequence(dir / "seq").sceneMap.filename(), "scene.pcd");
+}
+
 }  // namespace
 }  // namespace s4d
