@@ -138,19 +138,11 @@ void CalibrationController::onSequenceOpened() {
   if (groundJob_) window_->jobs()->cancel(groundJob_);
   groundJob_ = 0;
   panel_->setBusy(false);
-  disconnect(projectConnection_);
-  session_.reset();
-  sessionProject_ = nullptr;
   lastSolve_.reset();
   solvedValues_.clear();
   repickKey_.clear();
   clearPending();
-  if (ProjectSession* p = window_->project()) {
-    session_ = std::make_unique<calib::CalibrationSession>(
-        p->store(), [p](std::unique_ptr<Command> c) { p->push(std::move(c)); });
-    sessionProject_ = p;
-    projectConnection_ =
-        connect(p, &ProjectSession::changed, this, &CalibrationController::refresh);
+  if (session_.bind(window_->project(), this, &CalibrationController::refresh)) {
     setStatus(
         tr("Ctrl+K: pick pairs (a video pixel and its 3D point), then Ctrl+Shift+K to "
            "solve."));
@@ -162,11 +154,7 @@ void CalibrationController::onSequenceOpened() {
 
 bool CalibrationController::ready(const QString& what) {
   // The window drops its project before opening another sequence: never use a stale store.
-  if (session_ && sessionProject_ != window_->project()) {
-    session_.reset();
-    disconnect(projectConnection_);
-  }
-  if (session_ && window_->sequenceView()->sequence()) return true;
+  if (session_.belongsTo(window_->project()) && window_->sequenceView()->sequence()) return true;
   fail(tr("Cannot %1: open a sequence with a writable project first.").arg(what));
   return false;
 }
@@ -384,7 +372,7 @@ bool CalibrationController::fitGround() {
     return false;
   }
   auto plane = std::make_shared<points::GroundPlane>();
-  const void* project = sessionProject_;
+  const void* project = session_.project();
   panel_->setBusy(true);
   groundJob_ = window_->jobs()->submit(
       tr("Fitting the ground plane"),
@@ -392,7 +380,7 @@ bool CalibrationController::fitGround() {
       [this, plane, source, project] {
         groundJob_ = 0;
         panel_->setBusy(false);
-        if (!session_ || project != sessionProject_) return;  // another sequence by now
+        if (!session_ || project != session_.project()) return;  // another sequence by now
         session_->storeGround(*plane);
         setStatus(tr("Ground plane of the %1 stored: %2 inliers.")
                       .arg(source)

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "app/project/project_bound_session.h"
 #include "core/calib/calibration_session.h"
 
 namespace s4d::ui {
@@ -83,9 +84,7 @@ class CalibrationController : public QObject {
   MainWindow* window_;
   ui::CalibrationPanel* panel_;
   ui::PairMarkerOverlay* markers_;
-  std::unique_ptr<calib::CalibrationSession> session_;
-  const void* sessionProject_ = nullptr;  // the ProjectSession the session was made for
-  QMetaObject::Connection projectConnection_;
+  ProjectBoundSession<calib::CalibrationSession> session_;
   std::optional<PendingPixel> pendingPixel_;
   std::optional<Eigen::Vector3d> pendingPoint_;
   QString pendingLayer_;

@@ -108,14 +108,7 @@ SyncController::~SyncController() = default;
 
 void SyncController::onSequenceOpened() {
   cancelDetection();
-  disconnect(projectConnection_);
-  session_.reset();
-  sessionProject_ = nullptr;
-  if (ProjectSession* p = window_->project()) {
-    session_ = std::make_unique<sync::SyncSession>(
-        p->store(), [p](std::unique_ptr<Command> c) { p->push(std::move(c)); });
-    sessionProject_ = p;
-    projectConnection_ = connect(p, &ProjectSession::changed, this, &SyncController::refresh);
+  if (session_.bind(window_->project(), this, &SyncController::refresh)) {
     setStatus(tr("Detect suggestions (Ctrl+J) or mark peaks with K on a selected lane."));
   } else {
     setStatus(tr("No writable project: sync edits are disabled."));
@@ -125,11 +118,7 @@ void SyncController::onSequenceOpened() {
 
 bool SyncController::ready(const QString& what) {
   // The window drops its project before opening another sequence: never use a stale store.
-  if (session_ && sessionProject_ != window_->project()) {
-    session_.reset();
-    disconnect(projectConnection_);
-  }
-  if (session_ && window_->sequenceView()->sequence()) return true;
+  if (session_.belongsTo(window_->project()) && window_->sequenceView()->sequence()) return true;
   setStatus(tr("Cannot %1: open a sequence with a writable project first.").arg(what));
   return false;
 }
@@ -140,7 +129,7 @@ void SyncController::setStatus(const QString& text) {
 
 void SyncController::refresh() {
   std::vector<ui::SyncPanelRow> rows;
-  if (!session_ || sessionProject_ != window_->project()) {
+  if (!session_ || session_.project() != window_->project()) {
     panel_->setRows(rows);
     panel_->setClockSummary({});
     return;

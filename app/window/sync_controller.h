@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/project/project_bound_session.h"
 #include "core/sync/sync_session.h"
 
 namespace s4d::ui {
@@ -61,10 +62,8 @@ class SyncController : public QObject {
 
   MainWindow* window_;
   ui::SyncPanel* panel_;
-  std::unique_ptr<sync::SyncSession> session_;
+  ProjectBoundSession<sync::SyncSession> session_;
   sync::SessionFit fit_;
-  QMetaObject::Connection projectConnection_;
-  const void* sessionProject_ = nullptr;  // the ProjectSession the session was made for
   int detectJob_ = 0;
 };
 
