@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "core/base/error.h"
+#include "core/pointcloud/lidar_frame_folder.h"
 
 namespace s4d {
 namespace fs = std::filesystem;
@@ -58,18 +59,26 @@ SequenceLayout discoverSequence(const fs::path& rootIn) {
   auto& notes = l.notes;
 
   const fs::path lidar = l.root / "lidar_data";
+  // A PCD named by its capture time is a LiDAR frame, never a scene map.
+  const auto isFrameFile = [](const fs::path& f) {
+    return lower(f.extension().string()) == ".pcd" && parseFrameTime(f.stem().string());
+  };
+  const auto lidarFiles = filesIn(lidar, {".ply", ".pcd"});
   if (fs::is_directory(lidar / "lidar_frames_rot", ec))
     l.lidarFramesDir = lidar / "lidar_frames_rot";
+  else if (std::any_of(lidarFiles.begin(), lidarFiles.end(), isFrameFile))
+    l.lidarFramesDir = lidar;  // raw exports put the timed frames directly in lidar_data/
   else
-    notes.push_back("no LiDAR frames (lidar_data/lidar_frames_rot/)");
+    notes.push_back("no LiDAR frames (lidar_data/lidar_frames_rot/ or lidar_data/<t>.pcd)");
   if (fs::is_regular_file(lidar / "lidar_trajectory.txt", ec))
     l.lidarTrajectory = lidar / "lidar_trajectory.txt";
   else
     notes.push_back("no LiDAR trajectory (lidar_data/lidar_trajectory.txt)");
   // `map --mesh` writes <seq>_mesh.ply beside the map: a surface mesh is never the scene map.
-  auto mapFiles = filesIn(lidar, {".ply", ".pcd"});
-  std::erase_if(mapFiles,
-                [](const fs::path& f) { return f.filename().string().ends_with("_mesh.ply"); });
+  auto mapFiles = lidarFiles;
+  std::erase_if(mapFiles, [&](const fs::path& f) {
+    return f.filename().string().ends_with("_mesh.ply") || isFrameFile(f);
+  });
   l.sceneMap = pick(mapFiles, "frames", "scene map", notes);
   if (l.sceneMap.empty()) notes.push_back("no scene map (lidar_data/*.ply)");
 

@@ -13,7 +13,7 @@ struct SequenceLayout {
   std::filesystem::path root;
   std::string name;  // the folder name, e.g. seq002_football_001
 
-  std::filesystem::path lidarFramesDir;  // lidar_data/lidar_frames_rot/
+  std::filesystem::path lidarFramesDir;  // lidar_data/lidar_frames_rot/ (else lidar_data/<t>.pcd)
   std::filesystem::path lidarTrajectory; // lidar_data/lidar_trajectory.txt
   std::filesystem::path sceneMap;        // lidar_data/<seq>_<N>frames.ply (or any .ply/.pcd there)
   std::filesystem::path video;           // rgb_data/<seq>.MP4

@@ -87,5 +87,33 @@ TEST(SequenceLayout, TheSceneMeshIsNeverTakenForTheSceneMap) {
   EXPECT_EQ(discoverSequence(dir / "seq").sceneMap.filename(), "scene.pcd");
 }
 
+// Raw exports often put the timed PCD frames directly in lidar_data/ beside the trajectory
+// and the map: those are the frames, and the map is still the map.
+TEST(SequenceLayout, TimedPcdsDirectlyInLidarDataAreTheFrames) {
+  test::TempDir dir("layout_flat");
+  const fs::path seq = dir.path() / "seq008_flat";
+  touch(seq / "lidar_data" / "1634710215_123.pcd");
+  touch(seq / "lidar_data" / "1634710215_173.pcd");
+  touch(seq / "lidar_data" / "lidar_trajectory.txt");
+  SequenceLayout l = discoverSequence(seq);
+  EXPECT_EQ(l.lidarFramesDir, l.root / "lidar_data");
+  EXPECT_TRUE(l.sceneMap.empty()) << l.sceneMap;  // a frame is never the scene map
+  touch(seq / "lidar_data" / "seq008_flat_map.pcd");
+  l = discoverSequence(seq);
+  EXPECT_EQ(l.sceneMap.filename(), "seq008_flat_map.pcd");
+  EXPECT_EQ(l.lidarFramesDir, l.root / "lidar_data");
+  EXPECT_EQ(captureHints(l).size(), 2u);  // detections and motion; the map is there
+
+  // lidar_frames_rot/ wins when both exist; a folder with only a map has no frames.
+  fs::create_directories(seq / "lidar_data" / "lidar_frames_rot");
+  EXPECT_EQ(discoverSequence(seq).lidarFramesDir, l.root / "lidar_data" / "lidar_frames_rot");
+  fs::remove(seq / "lidar_data" / "lidar_frames_rot");
+  fs::remove(seq / "lidar_data" / "1634710215_123.pcd");
+  fs::remove(seq / "lidar_data" / "1634710215_173.pcd");
+  l = discoverSequence(seq);
+  EXPECT_TRUE(l.lidarFramesDir.empty());
+  EXPECT_FALSE(captureHints(l).at(0).runnable);
+}
+
 }  // namespace
 }  // namespace s4d
