@@ -5,6 +5,7 @@
 
 #include "core/base/error.h"
 #include "core/formats/trajectory_io.h"
+#include "core/sequence/sequence_layout.h"
 
 namespace s4d::mapping {
 
@@ -12,11 +13,39 @@ namespace fs = std::filesystem;
 
 std::shared_ptr<const PointCloud> MapInput::worldFrame(std::size_t i) const {
   auto frame = frames->frame(i);
-  if (coordinates == FrameCoordinates::World) return frame;
+  Eigen::Isometry3f t;
+  if (coordinates == FrameCoordinates::Sensor)
+    t = sensorToWorld(i).cast<float>();
+  else if (i < corrections.size() && corrections[i])
+    t = corrections[i]->cast<float>();
+  else
+    return frame;
   auto moved = std::make_shared<PointCloud>(*frame);
-  const Eigen::Isometry3f t = sensorToWorld(i).cast<float>();
   for (auto& p : moved->xyz) p = t * p;
   return moved;
+}
+
+std::size_t MapInput::useRefinedPoses(const Trajectory& refined) {
+  if (refined.size() != poses.size())
+    throw InvalidArgument("refined trajectory: " + std::to_string(refined.size()) + " poses for " +
+                          std::to_string(poses.size()) + " frames");
+  std::size_t changed = 0;
+  corrections.resize(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const TimedPose& r = refined[i];
+    if (!r.translation.allFinite() || !r.rotation.coeffs().allFinite())
+      throw InvalidArgument("refined trajectory: pose " + std::to_string(i) + " is not finite");
+    const bool same =
+        r.translation == poses[i].translation && r.rotation.coeffs() == poses[i].rotation.coeffs();
+    if (same) continue;
+    if (coordinates == FrameCoordinates::World)  // composed with an earlier replacement
+      corrections[i] = r.isometry() * poses[i].isometry().inverse() *
+                       corrections[i].value_or(Eigen::Isometry3d::Identity());
+    poses[i].translation = r.translation;
+    poses[i].rotation = r.rotation;
+    ++changed;
+  }
+  return changed;
 }
 
 MapInput openMapInput(const fs::path& framesDir, const fs::path& trajectoryFile,
@@ -54,8 +83,11 @@ MapInput openMapInput(const fs::path& framesDir, const fs::path& trajectoryFile,
 }
 
 MapInput openSequenceMapInput(const fs::path& sequenceRoot, const MapInputOptions& options) {
+  const SequenceLayout layout = discoverSequence(sequenceRoot);
   const fs::path lidar = sequenceRoot / "lidar_data";
-  return openMapInput(lidar / "lidar_frames_rot", lidar / "lidar_trajectory.txt", options);
+  return openMapInput(
+      layout.lidarFramesDir.empty() ? lidar / "lidar_frames_rot" : layout.lidarFramesDir,
+      lidar / "lidar_trajectory.txt", options);
 }
 
 }  // namespace s4d::mapping

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -32,11 +34,19 @@ struct MapInput {
   FrameCoordinates coordinates = FrameCoordinates::World;
   std::unique_ptr<LidarFrameFolder> frames;
   Trajectory poses;  // poses[i] = sensor -> world of frame i
+  // Per frame, for World frames whose pose was replaced (useRefinedPoses): new * old^-1,
+  // which moves the stored points onto the new pose. Empty or nullopt: as stored.
+  std::vector<std::optional<Eigen::Isometry3d>> corrections;
 
   std::size_t size() const { return poses.size(); }
   Eigen::Isometry3d sensorToWorld(std::size_t i) const { return poses.at(i).isometry(); }
-  // Frame i in world coordinates (the cached cloud itself when it already is).
+  // Frame i in world coordinates (the cached cloud itself when it already is and its pose
+  // was not replaced).
   std::shared_ptr<const PointCloud> worldFrame(std::size_t i) const;
+  // Takes `refined` (the file's poses with the accepted refinements, refined_trajectory.h)
+  // as the trajectory: frames whose pose changed are moved onto it. Returns how many
+  // changed. Throws InvalidArgument when the lengths differ or a pose is not finite.
+  std::size_t useRefinedPoses(const Trajectory& refined);
 };
 
 // Pairs a frame folder with a trajectory file. Throws FormatError naming the file when the
@@ -45,7 +55,8 @@ struct MapInput {
 MapInput openMapInput(const std::filesystem::path& framesDir,
                       const std::filesystem::path& trajectoryFile,
                       const MapInputOptions& options = {});
-// The same for a SLOPER4D sequence folder (lidar_data/lidar_frames_rot + lidar_trajectory.txt).
+// The same for a SLOPER4D sequence folder: the frames discoverSequence finds
+// (lidar_data/lidar_frames_rot/, else the timed PCDs in lidar_data/) + lidar_trajectory.txt.
 MapInput openSequenceMapInput(const std::filesystem::path& sequenceRoot,
                               const MapInputOptions& options = {});
 

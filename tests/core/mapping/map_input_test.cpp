@@ -65,6 +65,55 @@ TEST(MapInput, PairsFramesWithPoses) {
   EXPECT_EQ(in.worldFrame(2)->size(), in.frames->frame(2)->size());
 }
 
+TEST(MapInput, FramesDirectlyInLidarDataArePaired) {
+  s4d::test::TempDir dir("map_input");
+  const fs::path seq = smallSequence(dir, 5);
+  const fs::path lidar = seq / "lidar_data";
+  for (const auto& e : fs::directory_iterator(lidar / "lidar_frames_rot"))
+    fs::rename(e.path(), lidar / e.path().filename());
+  fs::remove(lidar / "lidar_frames_rot");
+  std::ofstream(lidar / "seq_map.pcd") << "not a frame\n";  // skipped: no time in its name
+  const MapInput in = openSequenceMapInput(seq);
+  EXPECT_EQ(in.framesDir, lidar);
+  ASSERT_EQ(in.size(), 5u);
+  EXPECT_NEAR(in.poses[4].time, in.frames->time(4), 1e-3);
+}
+
+// An accepted refinement replaces a frame's pose; the frame's world points follow it by
+// new * old^-1, other frames stay the cached clouds themselves.
+TEST(MapInput, RefinedPoseMovesItsFramePoints) {
+  s4d::test::TempDir dir("map_input");
+  MapInput in = openSequenceMapInput(smallSequence(dir, 4));
+  const auto original = in.frames->frame(2);
+  const Eigen::Isometry3d old = in.sensorToWorld(2);
+  Trajectory refined = in.poses;
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));
+  refined[2].rotation = turn * refined[2].rotation;
+  refined[2].translation += Eigen::Vector3d(0.5, -0.25, 0.1);
+  EXPECT_EQ(in.useRefinedPoses(refined), 1u);
+  EXPECT_TRUE(in.sensorToWorld(2).isApprox(refined[2].isometry(), 1e-12));
+  EXPECT_EQ(in.worldFrame(1).get(), in.frames->frame(1).get());
+  const auto moved = in.worldFrame(2);
+  ASSERT_EQ(moved->size(), original->size());
+  const Eigen::Isometry3d expected = refined[2].isometry() * old.inverse();
+  for (std::size_t k = 0; k < original->size(); k += 97) {
+    const Eigen::Vector3d want = expected * original->xyz[k].cast<double>();
+    EXPECT_LT((moved->xyz[k].cast<double>() - want).norm(), 1e-4) << k;
+  }
+  // The sensor origin lands on the new pose's origin.
+  EXPECT_LT((expected * old.translation() - refined[2].translation).norm(), 1e-9);
+  // A second replacement composes with the first; the given pose back undoes both.
+  Trajectory given = in.poses;
+  given[2].translation = old.translation();
+  given[2].rotation = Eigen::Quaterniond(old.rotation());
+  EXPECT_EQ(in.useRefinedPoses(given), 1u);
+  const auto back = in.worldFrame(2);
+  for (std::size_t k = 0; k < original->size(); k += 97)
+    EXPECT_LT((back->xyz[k] - original->xyz[k]).norm(), 1e-4) << k;
+  refined.pop_back();
+  EXPECT_THROW(in.useRefinedPoses(refined), InvalidArgument);
+}
+
 TEST(MapInput, MissingTrajectoryNamesTheFile) {
   s4d::test::TempDir dir("map_input");
   const fs::path seq = smallSequence(dir, 4);
