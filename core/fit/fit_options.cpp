@@ -37,11 +37,13 @@ const std::vector<Field>& fields() {
       S4D_REAL("w_foot_slide", wFootSlide),
       S4D_REAL("w_prior", wPrior),
       S4D_REAL("w_prior_velocity", wPriorVelocity),
+      S4D_REAL("prior_velocity_scale", priorVelocityScale),
       S4D_REAL("w_mesh_to_points", wMeshToPoints),
       S4D_REAL("w_boundary", wBoundary),
       S4D_REAL("w_pose_prior", wPosePrior),
       S4D_INT("pose_mode", poseMode),
       S4D_INT("pose_rounds", poseRounds),
+      S4D_INT("init_from_points", initFromPoints),
       S4D_REAL("samples_to_points_share", samplesToPointsShare),
       S4D_REAL("robust_scale", robustScale),
       S4D_REAL("sample_resolution", sampleResolution),
@@ -83,6 +85,7 @@ void FitOptions::check() const {
   require(iterations >= 1 && iterations <= 10000, "iterations must be in [1, 10000]");
   require(outerRounds >= 1 && outerRounds <= 100, "outer_rounds must be in [1, 100]");
   require(poseMode >= 0 && poseMode <= 2, "pose_mode must be 0, 1 or 2");
+  require(initFromPoints == 0 || initFromPoints == 1, "init_from_points must be 0 or 1");
   require(poseRounds >= 0 && poseRounds <= 100, "pose_rounds must be in [0, 100]");
   require(threads >= 0 && threads <= 256, "threads must be in [0, 256]");
 }

@@ -23,7 +23,10 @@ struct FitOptions {
   double wFootSlide = 10.0;      // stable feet keep their world position between frames
   double wPrior = 1.0;           // orientation close to the IMU's
   double wPriorVelocity = 10.0;  // frame-to-frame translation close to the IMU's
-  double wMeshToPoints = 1.0;    // Chamfer between visible-mesh samples and human points
+  // Metres: Cauchy scale of that velocity prior (0 = quadratic), so a one-frame glitch of
+  // the IMU translation is not copied into the fit.
+  double priorVelocityScale = 0.02;
+  double wMeshToPoints = 1.0;  // Chamfer between visible-mesh samples and human points
   // Share of wMeshToPoints given to the samples-to-points direction: samples with no
   // LiDAR return nearby (dropouts, occluders) bias it, so it is off by default (measured).
   double samplesToPointsShare = 0.0;
@@ -37,6 +40,11 @@ struct FitOptions {
   // Outer rounds (the last ones) in which the pose is free: the earlier rounds settle the
   // root with the pose held (much cheaper: the pose derivatives are skipped).
   int poseRounds = 1;
+
+  // --- Start.
+  // 1: each frame starts at the IMU translation moved horizontally by the offset between
+  // the human points' and the IMU body's centroids (points_init.h); 0: at the IMU's.
+  int initFromPoints = 1;
 
   // --- Data term.
   double robustScale = 0.05;        // metres: Cauchy loss scale of the Chamfer residuals

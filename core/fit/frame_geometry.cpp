@@ -1,6 +1,7 @@
 #include "core/fit/frame_geometry.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "core/body/body_parts.h"
 #include "core/body/lbs.h"
@@ -102,13 +103,21 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
     job.reportProgress(static_cast<double>(i - first + 1) / (last - first + 1),
                        "precomputing body geometry");
   }
-  // Stable: the set's centroid speed (central difference where possible) below threshold.
-  for (int i = first; i <= last; ++i) {
-    const int a = std::max(lo, i - 1), b = std::min(hi, i + 1);
+  // Stable: the set's centroid moves slower than the threshold both into and out of the
+  // frame. One-sided speeds, not a central difference: at a jump's apex the foot passes
+  // the same height on both sides, so a central difference reads "still" in mid-air.
+  const auto speed = [&](int a, int b, int s) {
     const double dt = input.frames[b].time - input.frames[a].time;
+    if (!(dt > 0)) return std::numeric_limits<double>::infinity();
+    return (footCentres[b - lo][s] - footCentres[a - lo][s]).norm() / dt;
+  };
+  for (int i = first; i <= last; ++i) {
+    const bool before = i - 1 >= lo, after = i + 1 <= hi;
     for (int s = 0; s < 4; ++s) {
-      const double d = (footCentres[b - lo][s] - footCentres[a - lo][s]).norm();
-      g.frames[i - first].footStable[s] = b > a && dt > 0 && d / dt < options.stableFootSpeed;
+      double v = (before || after) ? 0.0 : std::numeric_limits<double>::infinity();
+      if (before) v = std::max(v, speed(i - 1, i, s));
+      if (after) v = std::max(v, speed(i, i + 1, s));
+      g.frames[i - first].footStable[s] = v < options.stableFootSpeed;
     }
   }
   return g;

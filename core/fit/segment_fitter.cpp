@@ -11,6 +11,7 @@
 #include "core/body/lbs.h"
 #include "core/fit/fit_residuals.h"
 #include "core/fit/frame_geometry.h"
+#include "core/fit/points_init.h"
 #include "core/fit/pose_chain.h"
 #include "core/fit/posed_residuals.h"
 
@@ -137,9 +138,10 @@ class RoundProblem {
       addSlide(i);
       const Eigen::Vector3d step =
           in_.frames[first_ + i + 1].imuTrans - in_.frames[first_ + i].imuTrans;
+      // Robust: a one-frame glitch of the IMU translation (seen on stairs) is not followed.
       add(kPriorVel, o_.wPriorVelocity,
           new ceres::AutoDiffCostFunction<rs::VelocityPrior, 3, 6, 6>(new rs::VelocityPrior{step}),
-          {v_.x[i].data(), v_.x[i + 1].data()});
+          {v_.x[i].data(), v_.x[i + 1].data()}, o_.priorVelocityScale);
       add(kOrient, o_.wOrient,
           new ceres::AutoDiffCostFunction<rs::OrientChange, 9, 6, 6>(
               new rs::OrientChange{g_.frames[i].imuRotation, g_.frames[i + 1].imuRotation}),
@@ -186,12 +188,15 @@ class RoundProblem {
   }
 
  private:
-  void add(Term term, double weight, ceres::CostFunction* cost, std::vector<double*> blocks) {
+  // robustScale > 0: a Cauchy loss of that scale under the weight.
+  void add(Term term, double weight, ceres::CostFunction* cost, std::vector<double*> blocks,
+           double robustScale = 0) {
     if (weight <= 0) {
       delete cost;
       return;
     }
-    auto* loss = new ceres::ScaledLoss(nullptr, weight, ceres::TAKE_OWNERSHIP);
+    ceres::LossFunction* robust = robustScale > 0 ? new ceres::CauchyLoss(robustScale) : nullptr;
+    auto* loss = new ceres::ScaledLoss(robust, weight, ceres::TAKE_OWNERSHIP);
     ids_[term].push_back(problem_->AddResidualBlock(cost, loss, blocks));
   }
 
@@ -399,6 +404,11 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
   for (int i = 0; i < n; ++i)
     result.frameDataRmsImu[i] =
         dataRms(input.frames[first + i], FramePlacer(g, layout, g.frames[i], v.x[i], nullptr));
+  if (options.initFromPoints) {
+    const std::vector<Eigen::Vector3d> offsets = pointsInitOffsets(input, g, first);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) v.x[i][3 + c] += offsets[i][c];
+  }
   for (int round = 0; round < options.outerRounds; ++round) {
     job.throwIfCancelled();
     RoundProblem rp(input, g, layout, first, options, v, anchor);

@@ -197,5 +197,38 @@ TEST(GeneratedFitSeeds, DISABLED_ThreeSeeds) {
   }
 }
 
+// Per-block G-MPJPE (mm) of the IMU motion and the fit on any sequence with ground truth
+// (run by hand: S4D_FIT_SEQ=DIR [S4D_FIT_PRESET=FILE] --gtest_also_run_disabled_tests).
+TEST(GeneratedFitSeeds, DISABLED_MeasureSequenceByBlock) {
+  const char* dir = std::getenv("S4D_FIT_SEQ");
+  if (!dir) GTEST_SKIP() << "S4D_FIT_SEQ not set";
+  NullJobContext job;
+  FitInput in = loadFitInput(dir, {}, job);
+  const int n = static_cast<int>(in.frames.size());
+  const SmplMotion truth = truthMotion(dir);
+  if (std::getenv("S4D_FIT_FROM_TRUTH"))  // the fit started at the truth: does it stay?
+    for (int i = 0; i < n; ++i)
+      in.frames[i].imuPose = truth.poses[i], in.frames[i].imuTrans = truth.trans[i];
+  std::vector<SmplPose> imuPoses;
+  std::vector<Eigen::Vector3d> imuTrans;
+  for (const auto& f : in.frames) imuPoses.push_back(f.imuPose), imuTrans.push_back(f.imuTrans);
+  const SequenceFitResult fit = fitSequence(in, 0, n - 1, testOptions(), job);
+  const auto imu = eval::compareMotions(*in.model, motionOf(in, imuPoses, imuTrans), truth, false);
+  const auto fitted =
+      eval::compareMotions(*in.model, motionOf(in, fit.poses, fit.trans), truth, false);
+  const int block = 100;
+  for (int b = 0; b < n; b += block) {
+    double a = 0, c = 0;
+    const int e = std::min(n, b + block);
+    for (int i = b; i < e; ++i) a += imu.globalMpjpe[i], c += fitted.globalMpjpe[i];
+    std::printf("frames %d..%d: IMU %.1f fit %.1f mm\n", b, e - 1, a / (e - b), c / (e - b));
+  }
+  for (int i = 0; i < n; i += 5)
+    std::printf("  %3d points %4zu IMU %6.1f fit %6.1f\n", i, in.frames[i].humanPoints.size(),
+                imu.globalMpjpe[i], fitted.globalMpjpe[i]);
+  std::printf("whole: IMU %.1f fit %.1f mm, %.1f s\n", imu.meanGlobalMpjpe, fitted.meanGlobalMpjpe,
+              fit.seconds);
+}
+
 }  // namespace
 }  // namespace s4d::fit
