@@ -138,6 +138,17 @@ Measures measure(const CameraIntrinsics& k, const CameraFrameObservation& f,
   return m;
 }
 
+// The robust keypoint cost at the problem's current parameters.
+double keypointCost(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& blocks) {
+  if (blocks.empty()) return 0;
+  ceres::Problem::EvaluateOptions eo;
+  eo.residual_blocks = blocks;
+  eo.num_threads = 1;
+  double cost = 0;
+  problem.Evaluate(eo, &cost, nullptr, nullptr, nullptr);
+  return cost;
+}
+
 }  // namespace
 
 int smplJointOfCoco(int cocoIndex) {
@@ -158,6 +169,10 @@ void CameraRefinementOptions::check() const {
   require(std::isfinite(rotationSigma) && rotationSigma > 0, "rotationSigma must be > 0");
   require(std::isfinite(translationSigma) && translationSigma > 0, "translationSigma must be > 0");
   require(iterations >= 1, "iterations must be >= 1");
+  require(std::isfinite(significance) && significance >= 0, "significance must be >= 0");
+  require(std::isfinite(minBoxGain) && minBoxGain >= 0, "minBoxGain must be >= 0");
+  require(std::isfinite(maxRotation) && maxRotation > 0, "maxRotation must be > 0");
+  require(std::isfinite(maxTranslation) && maxTranslation > 0, "maxTranslation must be > 0");
 }
 
 std::optional<Box2d> projectedBounds(const CameraIntrinsics& camera,
@@ -209,6 +224,7 @@ std::vector<CameraFrameRefinement> refineCameraPerFrame(
 
     double x[6] = {0, 0, 0, 0, 0, 0};
     ceres::Problem problem;
+    std::vector<ceres::ResidualBlockId> keypointBlocks;
     if (keypointsUsable && options.wKeypoints > 0) {
       // MSE: each of the n keypoints weighs 1 / n.
       const double w = options.wKeypoints / used.size();
@@ -218,7 +234,7 @@ std::vector<CameraFrameRefinement> refineCameraPerFrame(
             Eigen::Vector2d((*f.keypoints)[c].x, (*f.keypoints)[c].y), options.pixelScale});
         auto* loss = new ceres::ScaledLoss(new ceres::CauchyLoss(options.keypointRobust), w,
                                            ceres::TAKE_OWNERSHIP);
-        problem.AddResidualBlock(cost, loss, x);
+        keypointBlocks.push_back(problem.AddResidualBlock(cost, loss, x));
       }
     }
     if (boxUsable) {
@@ -238,6 +254,7 @@ std::vector<CameraFrameRefinement> refineCameraPerFrame(
     so.max_num_iterations = options.iterations;
     so.logging_type = ceres::SILENT;
     so.num_threads = 1;
+    const double keypointCostBefore = keypointCost(problem, keypointBlocks);
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     bool finite = true;
@@ -253,6 +270,26 @@ std::vector<CameraFrameRefinement> refineCameraPerFrame(
     r.keypointsUsed = static_cast<int>(used.size());
     r.boxUsed = boxUsable;
     const Measures after = measure(camera, f, r.worldToCamera, used);
+    if (options.gate) {
+      const bool plausible =
+          aa.norm() <= options.maxRotation && d.translation().norm() <= options.maxTranslation;
+      bool significant = false;
+      if (!keypointBlocks.empty()) {
+        const double dof = 2.0 * keypointBlocks.size() - 6.0;
+        const double left = keypointCost(problem, keypointBlocks);
+        const double drop = keypointCostBefore - left;
+        significant = drop > 0 &&
+                      (dof <= 0 || drop / 6.0 > options.significance * std::max(left, 1e-12) / dof);
+      } else {
+        significant = before.boxLoss - after.boxLoss >= options.minBoxGain;
+      }
+      if (!plausible || !significant) {
+        r.worldToCamera = f.worldToCamera;
+        r.refined = false;
+        r.gated = true;
+        continue;  // the "after" measures stay the calibration's
+      }
+    }
     r.keypointRmsAfter = after.keypointRms;
     r.boxLossAfter = after.boxLoss;
   }

@@ -34,6 +34,16 @@ struct CameraRefinementOptions {
   double rotationSigma = 0.035;    // radians: prior on the correction (about 2 degrees)
   double translationSigma = 0.05;  // metres
   int iterations = 30;             // Ceres iterations per frame
+  // The gate: a frame keeps its calibrated pose unless the correction is both plausible and
+  // significant, so refining a right calibration against noisy detections changes nothing.
+  // With keypoints: the robust keypoint cost must drop, per parameter (6), by more than
+  // `significance` times the cost left per remaining degree of freedom (an F-test: pure
+  // noise fitting drops it by about 1). Box only: 1 - IoU must drop by at least minBoxGain.
+  bool gate = true;
+  double significance = 4.0;
+  double minBoxGain = 0.05;
+  double maxRotation = 0.1;      // radians: larger corrections are implausible (about 6 deg)
+  double maxTranslation = 0.15;  // metres
 
   // Throws InvalidArgument naming the first bad field.
   void check() const;
@@ -51,6 +61,7 @@ struct CameraFrameObservation {
 struct CameraFrameRefinement {
   Eigen::Isometry3d worldToCamera = Eigen::Isometry3d::Identity();  // refined (or the start)
   bool refined = false;
+  bool gated = false;  // a correction was found but refused by the gate (pose kept)
   int keypointsUsed = 0;
   bool boxUsed = false;
   // Against this frame's own detections: RMS keypoint error (px) and 1 - IoU.

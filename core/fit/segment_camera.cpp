@@ -81,15 +81,17 @@ SegmentCameraResult refineSegmentCamera(const VideoFitInput& video, const FitInp
     obs.push_back(std::move(f));
   }
   out.frames = refineCameraPerFrame(video.camera, obs, options, job);
+  int measured = 0;  // frames with keypoints, refined or kept by the gate
   for (const auto& r : out.frames) {
-    if (!r.refined || r.keypointsUsed == 0) continue;
-    ++out.refinedFrames;
+    if (r.keypointsUsed == 0 || !(r.refined || r.gated)) continue;
+    ++(r.refined ? out.refinedFrames : out.gatedFrames);
+    ++measured;
     out.keypointRmsBefore += r.keypointRmsBefore;
     out.keypointRmsAfter += r.keypointRmsAfter;
   }
-  if (out.refinedFrames) {
-    out.keypointRmsBefore /= out.refinedFrames;
-    out.keypointRmsAfter /= out.refinedFrames;
+  if (measured) {
+    out.keypointRmsBefore /= measured;
+    out.keypointRmsAfter /= measured;
   }
   return out;
 }

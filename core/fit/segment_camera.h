@@ -35,7 +35,9 @@ struct SegmentCameraResult {
   std::vector<int> videoFrames;               // 0-based video frame of each entry
   std::vector<CameraFrameRefinement> frames;  // one per video frame
   int refinedFrames = 0;
-  double keypointRmsBefore = 0, keypointRmsAfter = 0;  // px, mean over refined frames
+  int gatedFrames = 0;  // with keypoints, but the gate kept the calibrated pose
+  // px, mean over the frames with keypoints (refined or gated)
+  double keypointRmsBefore = 0, keypointRmsAfter = 0;
 };
 
 // Refines the camera on the video frames of input rows first..last, with the body of

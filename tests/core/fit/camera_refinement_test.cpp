@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <random>
 
 #include "core/base/error.h"
 #include "core/body/lbs.h"
@@ -116,11 +117,20 @@ TEST(CameraRefinement, CocoMapAndOptions) {
   EXPECT_THROW(o.check(), InvalidArgument);
 }
 
+// One generated sequence for the tests of this file.
+const Truth& generatedTruth() {
+  static const test::TempDir dir("camrefine");
+  static const Truth t = [] {
+    NullJobContext job;
+    synth::generateCapture(synth::lightSynthOptions(6), dir.path() / "seq", job);
+    return loadTruth(dir.path() / "seq");
+  }();
+  return t;
+}
+
 TEST(CameraRefinement, PerturbedExtrinsicComesBackOnAGeneratedSequence) {
-  test::TempDir dir("camrefine");
   NullJobContext job;
-  synth::generateCapture(synth::lightSynthOptions(6), dir.path() / "seq", job);
-  Truth t = loadTruth(dir.path() / "seq");
+  const Truth& t = generatedTruth();
   // lidar2cam' = P * lidar2cam, so every frame's world -> camera becomes P * cam_pose.
   Eigen::Isometry3d perturb = Eigen::Isometry3d::Identity();
   perturb.linear() =
@@ -149,7 +159,8 @@ TEST(CameraRefinement, PerturbedExtrinsicComesBackOnAGeneratedSequence) {
       EXPECT_TRUE(r[j].worldToCamera.isApprox(obs[j].worldToCamera));
       continue;
     }
-    ASSERT_TRUE(r[j].refined) << j;
+    // True detections from a calibration 1 degree off: the gate passes every keypoint frame.
+    if (obs[j].keypoints) ASSERT_TRUE(r[j].refined) << j;
     const double b = reprojectionRms(t, j, obs[j].worldToCamera);
     const double a = reprojectionRms(t, j, r[j].worldToCamera);
     if (!obs[j].keypoints) {
@@ -170,6 +181,104 @@ TEST(CameraRefinement, PerturbedExtrinsicComesBackOnAGeneratedSequence) {
             << boxOnlyAfter / boxOnly << " px\n";
   EXPECT_LT(after, 0.25 * before);
   EXPECT_LT(boxOnlyAfter, boxOnlyBefore);
+}
+
+// Keypoints and boxes with detector-like noise (0.5 px at this 180-row video, as the
+// generator's 3 px at 1080 rows; boxes 2 % of their size), as a fixed-seed draw.
+std::vector<CameraFrameObservation> noisyDetections(const Truth& t) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> px(0.0, 0.5), frac(0.0, 0.02);
+  std::vector<CameraFrameObservation> obs = t.frames;
+  for (auto& f : obs) {
+    if (f.keypoints)
+      for (auto& k : *f.keypoints) k.x += px(rng), k.y += px(rng);
+    if (f.box) {
+      const double w = f.box->x2 - f.box->x1, h = f.box->y2 - f.box->y1;
+      f.box->x1 += w * frac(rng), f.box->x2 += w * frac(rng);
+      f.box->y1 += h * frac(rng), f.box->y2 += h * frac(rng);
+    }
+  }
+  return obs;
+}
+
+struct Drift {
+  double px = 0, deg = 0;  // mean over detected frames: true-joint reprojection, rotation
+  int refined = 0, frames = 0;
+};
+
+Drift driftFromTruth(const Truth& t, const std::vector<CameraFrameObservation>& obs,
+                     const std::vector<CameraFrameRefinement>& r) {
+  Drift d;
+  for (std::size_t j = 0; j < obs.size(); ++j) {
+    if (!obs[j].box && !obs[j].keypoints) continue;
+    d.px += reprojectionRms(t, j, r[j].worldToCamera);
+    d.deg += angleDeg(r[j].worldToCamera, t.camPose[j]);
+    d.refined += r[j].refined;
+    ++d.frames;
+  }
+  d.px /= std::max(1, d.frames), d.deg /= std::max(1, d.frames);
+  return d;
+}
+
+TEST(CameraRefinement, ARightCalibrationStaysRightAgainstNoisyDetections) {
+  NullJobContext job;
+  const Truth& t = generatedTruth();
+  const auto obs = noisyDetections(t);  // worldToCamera = the true pose
+  CameraRefinementOptions ungated;
+  ungated.gate = false;
+  const Drift without = driftFromTruth(t, obs, refineCameraPerFrame(t.camera, obs, ungated, job));
+  const auto r = refineCameraPerFrame(t.camera, obs, {}, job);
+  const Drift with = driftFromTruth(t, obs, r);
+  std::cout << with.frames << " detected frames; without the gate " << without.px << " px, "
+            << without.deg << " deg off the truth; with it " << with.px << " px, " << with.deg
+            << " deg (" << with.refined << " frames refined)\n";
+  ASSERT_GT(with.frames, 20);
+  EXPECT_GT(without.px, 0.05);  // fitting the noise moves a right calibration
+  EXPECT_LT(with.px, 0.05);
+  EXPECT_LT(with.deg, 0.05);
+  for (std::size_t j = 0; j < r.size(); ++j)
+    if (!r[j].refined) EXPECT_TRUE(r[j].worldToCamera.isApprox(obs[j].worldToCamera)) << j;
+}
+
+TEST(CameraRefinement, AWrongCalibrationImprovesAgainstNoisyDetections) {
+  NullJobContext job;
+  const Truth& t = generatedTruth();
+  auto obs = noisyDetections(t);
+  Eigen::Isometry3d perturb = Eigen::Isometry3d::Identity();
+  perturb.linear() =
+      Eigen::AngleAxisd(std::numbers::pi / 180, Eigen::Vector3d(0.3, 1, 0.2).normalized())
+          .toRotationMatrix();
+  perturb.translation() = Eigen::Vector3d(0.02, -0.015, 0.015);
+  std::vector<CameraFrameRefinement> start(obs.size());
+  for (std::size_t j = 0; j < obs.size(); ++j)
+    start[j].worldToCamera = obs[j].worldToCamera = perturb * obs[j].worldToCamera;
+  const Drift before = driftFromTruth(t, obs, start);
+  const Drift after = driftFromTruth(t, obs, refineCameraPerFrame(t.camera, obs, {}, job));
+  std::cout << "1 deg off: " << before.px << " -> " << after.px << " px, " << before.deg << " -> "
+            << after.deg << " deg (" << after.refined << " of " << after.frames
+            << " frames refined)\n";
+  EXPECT_LT(after.px, 0.5 * before.px);
+  EXPECT_LT(after.deg, 0.6 * before.deg);
+}
+
+TEST(CameraRefinement, ImplausibleCorrectionsAreRefused) {
+  NullJobContext job;
+  const Truth& t = generatedTruth();
+  auto obs = noisyDetections(t);
+  Eigen::Isometry3d perturb = Eigen::Isometry3d::Identity();
+  perturb.linear() =
+      Eigen::AngleAxisd(std::numbers::pi / 180, Eigen::Vector3d(0, 1, 0)).toRotationMatrix();
+  for (auto& f : obs) f.worldToCamera = perturb * f.worldToCamera;
+  CameraRefinementOptions tight;
+  tight.maxRotation = 0.001;  // 0.06 deg: the needed 1 deg is "implausible"
+  const auto r = refineCameraPerFrame(t.camera, obs, tight, job);
+  int gated = 0;
+  for (std::size_t j = 0; j < r.size(); ++j) {
+    EXPECT_FALSE(r[j].refined) << j;
+    EXPECT_TRUE(r[j].worldToCamera.isApprox(obs[j].worldToCamera)) << j;
+    gated += r[j].gated;
+  }
+  EXPECT_GT(gated, 20);
 }
 
 }  // namespace
