@@ -170,4 +170,131 @@ double refineFlightApex(const std::vector<double>& times, const std::vector<doub
   return tp;
 }
 
+namespace {
+
+// One known-curvature fit of tracks sharing the apex, the window re-centred (see
+// refineFlightApexTracks). Returns NaN when it cannot fit.
+double fitSharedApex(const std::vector<double>& times,
+                     const std::vector<std::vector<double>>& tracks, double guess,
+                     const FlightApexOptions& options) {
+  double tp = guess;
+  for (int it = 0; it < std::max(1, options.iterations); ++it) {
+    const auto first = static_cast<std::size_t>(
+        std::lower_bound(times.begin(), times.end(), tp - options.halfWindow) - times.begin());
+    std::size_t end = first;
+    while (end < times.size() && times[end] <= tp + options.halfWindow) ++end;
+    int frames = 0;
+    for (std::size_t i = first; i < end; ++i) {
+      bool any = false;
+      for (const std::vector<double>& track : tracks) any = any || std::isfinite(track[i]);
+      frames += any ? 1 : 0;
+    }
+    // Slope of y + c/2 x^2 against x, each track about its own mean (its own height).
+    double sxyAll = 0, sxxAll = 0;
+    for (const std::vector<double>& track : tracks) {
+      double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+      for (std::size_t i = first; i < end; ++i) {
+        if (!std::isfinite(track[i])) continue;
+        const double x = times[i] - tp, y = track[i] + 0.5 * options.curvature * x * x;
+        n += 1;
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+      }
+      if (n < 2) continue;
+      sxyAll += sxy - sx * sy / n;
+      sxxAll += sxx - sx * sx / n;
+    }
+    if (frames < options.minSamples || !(sxxAll > 0)) return std::nan("");
+    const double step = sxyAll / sxxAll / options.curvature;
+    if (!std::isfinite(step) || std::abs(step) > options.halfWindow) return std::nan("");
+    tp += step;
+    if (std::abs(step) < 1e-7) break;
+  }
+  return tp;
+}
+
+// The frame in the window about `tp` whose mean residual (over its tracks, each about its
+// own height) is the largest beyond the outlier bound, or npos.
+std::size_t worstOutlier(const std::vector<double>& times,
+                         const std::vector<std::vector<double>>& tracks, double tp,
+                         const FlightApexOptions& o) {
+  const auto first = static_cast<std::size_t>(
+      std::lower_bound(times.begin(), times.end(), tp - o.halfWindow) - times.begin());
+  std::size_t end = first;
+  while (end < times.size() && times[end] <= tp + o.halfWindow) ++end;
+  const auto lifted = [&](const std::vector<double>& track, std::size_t i) {
+    const double x = times[i] - tp;
+    return track[i] + 0.5 * o.curvature * x * x;
+  };
+  std::vector<double> sum(end - first, 0.0), count(end - first, 0.0);
+  for (const std::vector<double>& track : tracks) {
+    double n = 0, mean = 0;
+    for (std::size_t i = first; i < end; ++i)
+      if (std::isfinite(track[i])) {
+        mean += lifted(track, i);
+        n += 1;
+      }
+    if (n < 2) continue;
+    mean /= n;
+    for (std::size_t i = first; i < end; ++i)
+      if (std::isfinite(track[i])) {
+        sum[i - first] += lifted(track, i) - mean;
+        count[i - first] += 1;
+      }
+  }
+  std::vector<double> residuals, magnitudes;
+  for (std::size_t k = 0; k < sum.size(); ++k)
+    if (count[k] > 0) residuals.push_back(sum[k] / count[k]);
+  if (residuals.size() < 5) return std::string::npos;
+  // Residuals about their median (the heights are fitted per track, at the estimate's slope 0).
+  std::vector<double> sorted = residuals;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  for (const double r : residuals) magnitudes.push_back(std::abs(r - median));
+  sorted = magnitudes;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double bound = std::max(o.minOutlier, o.outlierSigmas * 1.4826 * sorted[sorted.size() / 2]);
+  std::size_t worst = std::string::npos;
+  double worstMagnitude = bound;
+  for (std::size_t k = 0, m = 0; k < sum.size(); ++k) {
+    if (count[k] == 0) continue;
+    if (magnitudes[m] > worstMagnitude) {
+      worstMagnitude = magnitudes[m];
+      worst = first + k;
+    }
+    ++m;
+  }
+  return worst;
+}
+
+}  // namespace
+
+double refineFlightApexTracks(const std::vector<double>& times,
+                              const std::vector<std::vector<double>>& tracks, double guess,
+                              const FlightApexOptions& options) {
+  for (const std::vector<double>& track : tracks)
+    if (track.size() != times.size())
+      throw InvalidArgument("refineFlightApexTracks: " + std::to_string(times.size()) +
+                            " times but a track of " + std::to_string(track.size()));
+  if (!(options.curvature > 0) || !(options.halfWindow > 0))
+    throw InvalidArgument("refineFlightApexTracks: curvature and halfWindow must be positive");
+  double tp = fitSharedApex(times, tracks, guess, options);
+  if (!std::isfinite(tp)) return guess;
+  if (options.maxOutliers <= 0) return tp;
+  std::vector<std::vector<double>> kept;  // copied only when a frame is dropped
+  for (int round = 0; round < options.maxOutliers; ++round) {
+    const std::vector<std::vector<double>>& current = kept.empty() ? tracks : kept;
+    const std::size_t worst = worstOutlier(times, current, tp, options);
+    if (worst == std::string::npos) break;
+    if (kept.empty()) kept = tracks;
+    for (std::vector<double>& track : kept) track[worst] = std::nan("");
+    const double refit = fitSharedApex(times, kept, tp, options);
+    if (!std::isfinite(refit)) break;
+    tp = refit;
+  }
+  return tp;
+}
+
 }  // namespace s4d::sync

@@ -52,6 +52,13 @@ struct FlightApexOptions {
   double curvature = 9.81;  // the known curvature (g in metres; g / body height in the image)
   int iterations = 4;       // re-centrings of the window
   int minSamples = 4;       // fewer finite samples in the window: the guess is returned
+  // refineFlightApexTracks only: drop up to this many frames, one at a time, whose mean
+  // residual exceeds outlierSigmas robust standard deviations (1.4826 MAD, at least
+  // minOutlier) and refit; a frame whose camera pose is off (the scanner stepped between
+  // two poses) shifts every point in it. 0 = off.
+  int maxOutliers = 0;
+  double outlierSigmas = 3.0;
+  double minOutlier = 0.01;  // signal units (metres)
 };
 
 // Apex time of a ballistic flight near `guess` by least squares of
@@ -60,5 +67,14 @@ struct FlightApexOptions {
 // window holds too few samples or the estimate leaves the window.
 double refineFlightApex(const std::vector<double>& times, const std::vector<double>& values,
                         double guess, const FlightApexOptions& options = {});
+
+// The apex shared by several tracks of one rigid flight (e.g. a body's keypoints), each at its
+// own height: track q follows h_q - curvature/2 (t - tp)^2. `tracks[q][i]` is track q at
+// times[i] (NaN = gap); a track seen in only part of the window still counts, without the
+// height jumps a per-frame mean over the tracks present would have. minSamples counts the
+// frames where any track has a value. Returns `guess` as refineFlightApex does.
+double refineFlightApexTracks(const std::vector<double>& times,
+                              const std::vector<std::vector<double>>& tracks, double guess,
+                              const FlightApexOptions& options = {});
 
 }  // namespace s4d::sync

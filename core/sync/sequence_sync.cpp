@@ -38,6 +38,18 @@ void finishStream(StreamSync& s, const std::vector<double>& lidarPeaks,
     s.message = s.stream + ": no peaks matched the LiDAR peaks: " + s.match.message;
     return;
   }
+  // One pair out of several peaks on both sides: no interval between the stream's peaks
+  // matches one between the LiDAR's, so any pair fits as well as another; a model from it
+  // would be a guess.
+  if (s.match.pairs.size() == 1 && s.peaks.size() >= 2 && lidarPeaks.size() >= 2) {
+    s.message = s.stream + ": none of the " + std::to_string(s.peaks.size()) +
+                " peaks' spacings matches the " + std::to_string(lidarPeaks.size()) +
+                " LiDAR peaks' (within " + std::to_string(o.match.tolerance) +
+                " s): no clock fitted; check or give the peak times";
+    s.match.pairs.clear();
+    s.match.indices.clear();
+    return;
+  }
   s.fit = fitClock(s.match.pairs, o.fit);
   s.message = s.match.message;
 }

@@ -43,10 +43,11 @@ struct SequenceSyncOptions {
   // (video_heights.h: keypoints from <seq>_detections_coco.json, else box bottoms, lifted
   // with the LiDAR trajectory's camera poses); 0 = off.
   int videoWorldRounds = 3;
-  // Then look for confirmed LiDAR jumps left without a video peak where the clock puts them.
-  // Off: on seeds 2 and 5 the peaks found so were 10 ms off and made the drift worse than
-  // none (591 and 322 ppm from 3 and 4 pairs): the performer's boxes there are incomplete.
-  bool findMissingVideoJumps = false;
+  // Then look for confirmed LiDAR jumps left without a video peak (its image-row suggestion
+  // was too weak: a far performer on a bobbing camera) where the clock puts them. The peaks
+  // found so were 10 ms off until a frame with a wrong camera pose was dropped as an outlier
+  // (VideoApexOptions::flight); now within 2.2 ms on seeds 2 and 5.
+  bool findMissingVideoJumps = true;
   VideoApexOptions videoApex;
 };
 

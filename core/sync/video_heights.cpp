@@ -34,6 +34,16 @@ double meanKeypointHeight(const VideoObservations& v, int frame, const Eigen::Is
   return n >= o.minKeypoints ? sum / n : kNaN;
 }
 
+// Lifted height of keypoint q in `frame` (NaN when missing or below the confidence).
+double keypointHeight(const VideoObservations& v, int frame, int q, const Eigen::Isometry3d& w2c,
+                      const Eigen::Vector3d& anchor, const VideoApexOptions& o) {
+  if (frame >= static_cast<int>(v.keypoints.size()) || !v.keypoints[frame]) return kNaN;
+  if (q < 0 || q >= kCocoJointCount) return kNaN;
+  const Keypoint2d& k = (*v.keypoints[frame])[q];
+  if (!(k.confidence >= o.minConfidence)) return kNaN;
+  return liftedHeight(v.camera, w2c, {k.x, k.y}, anchor);
+}
+
 double boxBottomHeight(const VideoObservations& v, int frame, const Eigen::Isometry3d& w2c,
                        const Eigen::Vector3d& anchor) {
   const auto& b = v.boxes[frame];
@@ -123,6 +133,7 @@ VideoApex liftedVideoApex(const VideoObservations& v, const CameraPath& camera,
                             static_cast<int>(std::ceil((guess + reach) * fps)));
   if (last - first < 2) return out;
   std::vector<double> times, fromKeypoints, fromBoxes;
+  std::vector<std::vector<double>> tracks(o.rigidKeypoints.size());
   int withKeypoints = 0, inWindow = 0;
   for (int j = first; j <= last; ++j) {
     const double t = j / fps;
@@ -130,6 +141,10 @@ VideoApex liftedVideoApex(const VideoObservations& v, const CameraPath& camera,
     times.push_back(t);
     fromKeypoints.push_back(meanKeypointHeight(v, j, w2c, anchor, o));
     fromBoxes.push_back(boxBottomHeight(v, j, w2c, anchor));
+    for (std::size_t q = 0; q < tracks.size(); ++q)
+      tracks[q].push_back(std::isfinite(fromKeypoints.back())
+                              ? keypointHeight(v, j, o.rigidKeypoints[q], w2c, anchor, o)
+                              : kNaN);
     if (std::abs(t - guess) <= o.flight.halfWindow && v.boxes[j]) {
       ++inWindow;
       withKeypoints += std::isfinite(fromKeypoints.back()) ? 1 : 0;
@@ -138,7 +153,8 @@ VideoApex liftedVideoApex(const VideoObservations& v, const CameraPath& camera,
   if (inWindow == 0) return out;
   out.fromKeypoints = withKeypoints >= o.minKeypointShare * inWindow;
   const std::vector<double>& signal = out.fromKeypoints ? fromKeypoints : fromBoxes;
-  const double t = refineFlightApex(times, signal, guess, o.flight);
+  if (!out.fromKeypoints || !o.keypointTracks) tracks.assign(1, signal);
+  const double t = refineFlightApexTracks(times, tracks, guess, o.flight);
   for (std::size_t i = 0; i < times.size(); ++i)
     if (std::abs(times[i] - t) <= o.flight.halfWindow && std::isfinite(signal[i])) ++out.samples;
   // refineFlightApex hands the guess back when it cannot fit.

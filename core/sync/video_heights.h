@@ -67,7 +67,13 @@ struct VideoApexOptions {
   // Use keypoints when at least this share of the frames in the window has them, else the
   // box bottoms (the two signals differ by a constant height: never mixed in one fit).
   double minKeypointShare = 0.6;
-  FlightApexOptions flight{0.22, 9.81, 4, 6};
+  // Fit every keypoint's lifted height as its own track sharing the apex
+  // (refineFlightApexTracks); false: the per-frame mean of the keypoints present.
+  bool keypointTracks = true;
+  // The whole flight (0.5 s in the generator's script: 15 frames at 30 fps), and up to 2
+  // frames dropped as outliers: a frame's camera pose comes from the LiDAR poses around it,
+  // off by centimetres where the scanner steps (a 5.5 cm step moved one apex by 4-10 ms).
+  FlightApexOptions flight{0.245, 9.81, 4, 6, 2, 3.0, 0.01};
   // A re-timed apex further than this from the guess (seconds) is refused: the window
   // wandered off the flight (an image apex is off by tens of milliseconds, not more).
   double maxShift = 0.12;

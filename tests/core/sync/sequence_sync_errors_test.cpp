@@ -99,6 +99,36 @@ TEST_F(SequenceSyncErrors, NoJumpsInTheImuIsAMessageNotAnIdentity) {
   EXPECT_NE(s.imu.message.find("no peaks"), std::string::npos) << s.imu.message;
 }
 
+TEST_F(SequenceSyncErrors, PeaksThatCannotBeMatchedGiveAMessageNotAModel) {
+  // The light capture's LiDAR jumps are 1.05 s apart; video peaks 4.7 and 3.1 s apart match
+  // no spacing: one pair would fit at any shift.
+  SequenceSyncOptions o;
+  o.lidarPeaks = {1634710216.1, 1634710217.15};
+  o.videoPeaks = {0.2, 4.9, 8.0};
+  const SequenceSync s = synchronizeSequence(dir_->path(), o);
+  EXPECT_FALSE(s.video.fit);
+  EXPECT_TRUE(s.video.match.pairs.empty());
+  EXPECT_NE(s.video.message.find("none of the 3 peaks' spacings matches the 2 LiDAR peaks'"),
+            std::string::npos)
+      << s.video.message;
+  // One video peak against one LiDAR peak is an offset (nothing to contradict it).
+  o.lidarPeaks = {1634710216.1};
+  o.videoPeaks = {0.2};
+  const SequenceSync one = synchronizeSequence(dir_->path(), o);
+  ASSERT_TRUE(one.video.fit) << one.video.message;
+  EXPECT_NEAR(one.video.fit->clock.segments.front().model.offset, 1634710216.1 - 0.2, 1e-9);
+  // No LiDAR peak at all is refused naming the folder.
+  o.lidarPeaks.clear();
+  o.lidar.minProminence = 50;  // nothing in the LiDAR stream rises that far
+  try {
+    synchronizeSequence(dir_->path(), o);
+    FAIL() << "no InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("no jump found in the LiDAR stream"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SequenceSync, FolderWithoutLabels) {
   test::TempDir empty("syncempty");
   EXPECT_THROW(synchronizeSequence(empty.path()), InvalidArgument);

@@ -46,6 +46,65 @@ TEST(FlightApex, RecentredWindowFindsTheApexBetweenSamples) {
   EXPECT_THROW(refineFlightApex(t, v, 11.0, bad), InvalidArgument);
 }
 
+TEST(FlightApex, TracksShareTheApexAtTheirOwnHeights) {
+  // Three keypoints of one rigid flight at 30 fps, each at its own height, seen in different
+  // frames: the per-frame mean of the ones present would jump by their height differences.
+  std::vector<double> t;
+  for (int k = 0; k < 60; ++k) t.push_back(20 + k / 30.0);
+  const double apex = 20.9871;
+  std::vector<std::vector<double>> tracks(3, std::vector<double>(t.size()));
+  const double heights[] = {0.0, 0.8, 1.5};
+  for (int q = 0; q < 3; ++q)
+    for (std::size_t k = 0; k < t.size(); ++k) tracks[q][k] = heights[q] + flight(t[k], apex);
+  for (std::size_t k = 0; k < t.size(); k += 3) tracks[2][k] = kNaN;  // head hidden
+  for (std::size_t k = 0; k < t.size(); k += 4) tracks[0][k] = kNaN;  // ankle hidden
+  FlightApexOptions o;
+  o.halfWindow = 0.245;
+  EXPECT_NEAR(refineFlightApexTracks(t, tracks, 20.95, o), apex, 1e-6);
+  // The mean of the tracks present in each frame is biased by the gaps.
+  std::vector<double> mean(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& track : tracks)
+      if (std::isfinite(track[k])) sum += track[k], ++n;
+    mean[k] = sum / n;
+  }
+  EXPECT_GT(std::abs(refineFlightApex(t, mean, 20.95, o) - apex), 1e-3);
+  // Without gaps one track is the single-signal fit.
+  std::vector<double> one(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) one[k] = flight(t[k], apex);
+  EXPECT_NEAR(refineFlightApexTracks(t, {one}, 20.95, o), refineFlightApex(t, one, 20.95, o),
+              1e-12);
+  EXPECT_THROW(refineFlightApexTracks(t, {{1.0}}, 20.9, o), InvalidArgument);
+  EXPECT_EQ(refineFlightApexTracks(t, {std::vector<double>(t.size(), kNaN)}, 20.9, o), 20.9);
+}
+
+TEST(FlightApex, AFrameWithAWrongCameraPoseIsDropped) {
+  // Every track of one frame 5.5 cm high (its camera pose interpolated across a step of the
+  // scanner), 6 frames before the apex, plus 1 cm noise.
+  std::vector<double> t;
+  for (int k = 0; k < 60; ++k) t.push_back(k / 30.0);
+  const double apex = 0.9977;
+  std::vector<std::vector<double>> tracks(4, std::vector<double>(t.size()));
+  for (int q = 0; q < 4; ++q)
+    for (std::size_t k = 0; k < t.size(); ++k)
+      tracks[q][k] = 0.3 * q + flight(t[k], apex) + 0.01 * std::sin(7.3 * k + 1.9 * q);
+  for (auto& track : tracks) track[24] += 0.055;
+  FlightApexOptions o;
+  o.halfWindow = 0.245;
+  const double kept = refineFlightApexTracks(t, tracks, 1.0, o);
+  o.maxOutliers = 2;
+  const double dropped = refineFlightApexTracks(t, tracks, 1.0, o);
+  EXPECT_GT(std::abs(kept - apex), 3e-3);
+  EXPECT_LT(std::abs(dropped - apex), 1e-3);
+  // Without the step nothing is dropped: the same fit as without outlier handling.
+  for (auto& track : tracks) track[24] -= 0.055;
+  const double clean = refineFlightApexTracks(t, tracks, 1.0, o);
+  o.maxOutliers = 0;
+  EXPECT_DOUBLE_EQ(clean, refineFlightApexTracks(t, tracks, 1.0, o));
+}
+
 TEST(FlightApex, LidarCandidatesTimeAQuantizedFlight) {
   // The lowest point on a 3 cm beam grid (a staircase, the worst case: real returns dither
   // it with range noise and the feet's shape) still times the apex to a few milliseconds.
