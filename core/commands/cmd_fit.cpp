@@ -218,6 +218,7 @@ int run(CommandContext& ctx) {
       report["segments"].back()["camera"] = {
           {"video_frames", cameras[i].videoFrames.size()},
           {"refined_frames", cameras[i].refinedFrames},
+          {"gated_frames", cameras[i].gatedFrames},
           {"keypoint_rms_px_before", cameras[i].keypointRmsBefore},
           {"keypoint_rms_px_after", cameras[i].keypointRmsAfter}};
   }
