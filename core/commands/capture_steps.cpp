@@ -55,8 +55,10 @@ MapBuildOutcome buildSceneMapFiles(const MapBuildRequest& r, JobContext& job) {
   refuseExisting(o.map, r.overwrite);
   if (r.mesh) refuseExisting(o.mesh, r.overwrite);
   const auto start = std::chrono::steady_clock::now();
-  const mapping::MapInput input = mapping::openSequenceMapInput(r.sequence);
+  mapping::MapInput input = mapping::openSequenceMapInput(r.sequence);
   o.frames = input.size();
+  if (!r.refined.empty())
+    o.refinedFrames = input.useRefinedPoses(mapping::refinedTrajectory(input.poses, r.refined));
   std::unique_ptr<mapping::SceneMapBuilder> builder;
   SubJobContext mapJob(job, 0.0, r.mesh ? 0.6 : 1.0);
   mapping::SceneMapResult map = mapping::buildSceneMap(input, r.map, mapJob, &builder);

@@ -8,10 +8,12 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/base/job.h"
 #include "core/detect/hog_person_detector.h"
 #include "core/detect/video_detection.h"
+#include "core/mapping/refined_trajectory.h"
 #include "core/mapping/scene_map.h"
 #include "core/mapping/scene_mesh.h"
 #include "core/mocap/bvh_to_smpl.h"
@@ -33,11 +35,15 @@ struct MapBuildRequest {
   mapping::SceneMeshOptions meshOptions;
   std::filesystem::path out, meshOut;  // empty: the defaults above
   bool overwrite = false;              // false: an existing output is an InvalidArgument
+  // The project's traj.refined entries (readRefinedPoses): the accepted ones replace the
+  // file's poses and their frames' points move with them (MapInput::useRefinedPoses).
+  std::vector<mapping::RefinedPose> refined;
 };
 
 struct MapBuildOutcome {
   std::filesystem::path map, mesh;  // mesh empty without one
   std::size_t frames = 0, points = 0;
+  std::size_t refinedFrames = 0;  // frames built at an accepted refined pose
   mapping::SceneMapStats stats;
   mapping::SceneMeshStats meshStats;
   double seconds = 0;

@@ -1,6 +1,6 @@
 // `--headless map SEQ [--voxel M] [--mesh] [--mesh-voxel M] [--out FILE] [--mesh-out FILE]
-// [--frame-stride N] [--ray-stride N] [--no-carve] [--force] [--json]`: the static scene map
-// (free-space carving removes what moves) as binary PCD, optionally its TSDF mesh as PLY.
+// [--frame-stride N] [--ray-stride N] [--no-carve] [--project FILE] [--force] [--json]`: the static
+// scene map (free-space carving removes what moves) as binary PCD, optionally its TSDF mesh as PLY.
 #include <filesystem>
 #include <ostream>
 
@@ -12,6 +12,7 @@
 #include "core/commands/command.h"
 #include "core/mapping/scene_map.h"
 #include "core/mapping/scene_mesh.h"
+#include "core/project/project_store.h"
 
 namespace s4d::cli {
 namespace {
@@ -20,21 +21,24 @@ namespace fs = std::filesystem;
 
 const char* kUsage =
     "map SEQ [--voxel M] [--mesh] [--mesh-voxel M] [--out FILE] [--mesh-out FILE]\n"
-    "        [--frame-stride N] [--ray-stride N] [--no-carve] [--force] [--json]\n"
-    "  Streams SEQ/lidar_data/lidar_frames_rot with lidar_trajectory.txt (one pose per frame)\n"
-    "  into a sparse voxel map (--voxel, default 0.05 m). Rays from the sensor to every\n"
-    "  --ray-stride-th return (default 2) carve the voxels they pass: a voxel is kept when it\n"
-    "  was hit in >= 2 frames and passed through in at most half as many frames, so the\n"
-    "  performer and passers-by vanish (--no-carve: plain voxel filter). Writes binary PCD\n"
+    "        [--frame-stride N] [--ray-stride N] [--no-carve] [--project FILE] [--force]\n"
+    "        [--json]\n"
+    "  Streams SEQ/lidar_data/lidar_frames_rot (or the timed PCDs in lidar_data/) with\n"
+    "  lidar_trajectory.txt (one pose per frame) into a sparse voxel map (--voxel, default\n"
+    "  0.05 m). Rays from the sensor to every --ray-stride-th return (default 2) carve the\n"
+    "  voxels they pass: a voxel is kept when it was hit in >= 2 frames and passed through in\n"
+    "  at most half as many frames, so the performer and passers-by vanish (--no-carve: plain\n"
+    "  voxel filter). Writes binary PCD\n"
     "  (default SEQ/lidar_data/<seq>_map.pcd). --mesh also fuses the static returns into a\n"
     "  TSDF (--mesh-voxel, default 0.05 m) and writes its marching-tetrahedra surface as\n"
     "  binary PLY (default SEQ/lidar_data/<seq>_mesh.ply). Existing outputs are kept unless\n"
-    "  --force. Progress on stderr.";
+    "  --force. --project FILE: frames whose refined pose the project accepted (trajcheck\n"
+    "  --accept) are placed at that pose. Progress on stderr.";
 
 int runMap(CommandContext& ctx) {
   ArgParser args;
   args.option("voxel").option("mesh-voxel").option("out").option("mesh-out");
-  args.option("frame-stride").option("ray-stride");
+  args.option("frame-stride").option("ray-stride").option("project");
   args.flag("mesh").flag("no-carve").flag("force").flag("json");
   args.parse(ctx.args, 1, 1);
   const fs::path seq = args.positional()[0];
@@ -70,6 +74,15 @@ int runMap(CommandContext& ctx) {
   request.out = out;
   request.meshOut = meshOut;
   request.overwrite = true;  // refused above unless --force
+  if (args.has("project")) {
+    const fs::path projectFile = args.get("project");
+    if (!fs::is_regular_file(projectFile))
+      throw FormatError(projectFile.string(), "no such project file");
+    ProjectOpenOptions open;
+    open.createIfMissing = false;
+    ProjectStore store(projectFile, open);
+    request.refined = mapping::readRefinedPoses(store);
+  }
   const capture::MapBuildOutcome map = capture::buildSceneMapFiles(request, ctx.job);
   const double seconds = map.seconds;
   const auto& s = map.stats;
@@ -79,6 +92,7 @@ int runMap(CommandContext& ctx) {
                         {"out", out.string()},
                         {"frames", map.frames},
                         {"frames_used", s.framesUsed},
+                        {"refined_frames", map.refinedFrames},
                         {"returns", s.returns},
                         {"rays", s.raysCast},
                         {"points", map.points},
@@ -102,6 +116,8 @@ int runMap(CommandContext& ctx) {
   ctx.out << "scene map: " << map.points << " points from " << s.framesUsed << " frames ("
           << s.voxels << " voxels, " << s.carvedVoxels << " carved as free space, "
           << s.sparseVoxels << " too sparse)\nwrote " << out.string() << "\n";
+  if (map.refinedFrames)
+    ctx.out << map.refinedFrames << " frames placed at their accepted refined pose\n";
   if (withMesh)
     ctx.out << "mesh: " << meshStats.vertices << " vertices, " << meshStats.faces
             << " faces\nwrote " << meshOut.string() << "\n";

@@ -82,6 +82,57 @@ TEST(CaptureSteps, SceneMapOfAFloorIsTheFloor) {
   EXPECT_FALSE(fs::exists(o.mesh));
 }
 
+// Frames 1 and 2 as bad odometry left them: poses and points 0.3 m too high (a map voxel needs
+// hits in two frames). Their accepted refined poses (0.3 m lower) bring their points back
+// onto the floor in the map; a proposal that is not accepted changes nothing.
+TEST(CaptureSteps, SceneMapTakesTheAcceptedRefinedPoses) {
+  test::TempDir dir("capture_map_refined");
+  const fs::path seq = floorSequence(dir.path());
+  const fs::path trajFile = seq / "lidar_data" / "lidar_trajectory.txt";
+  Trajectory traj = readSloperTrajectory(trajFile);
+  std::vector<mapping::RefinedPose> refined;
+  for (const char* stem : {"1000_050", "1000_100"}) {
+    const std::size_t i = refined.size() + 1;
+    traj[i].translation.z() += 0.3;
+    const fs::path frame = seq / "lidar_data" / "lidar_frames_rot" / (std::string(stem) + ".pcd");
+    ASSERT_TRUE(fs::exists(frame)) << frame;
+    PointCloud lifted = readPcd(frame).cloud;
+    for (auto& p : lifted.xyz) p.z() += 0.3f;
+    writePcd(frame, lifted);
+    mapping::RefinedPose fix;
+    fix.frame = i;
+    fix.pose = traj[i];
+    fix.pose.translation.z() -= 0.3;
+    fix.accepted = true;
+    refined.push_back(fix);
+  }
+  writeSloperTrajectory(trajFile, traj);
+
+  MapBuildRequest r;
+  r.sequence = seq;
+  r.map.voxelSize = 0.1;
+  r.map.carve = false;
+  r.out = dir.path() / "unrefined.pcd";
+  NullJobContext job;
+  const auto highest = [](const fs::path& map) {
+    float z = -1e9f;
+    for (const auto& p : readPcd(map).cloud.xyz) z = std::max(z, p.z());
+    return z;
+  };
+  EXPECT_EQ(buildSceneMapFiles(r, job).refinedFrames, 0u);
+  EXPECT_GT(highest(r.out), 0.25f);  // the lifted frames' floor
+
+  mapping::RefinedPose proposal = refined[0];
+  proposal.frame = 0;
+  proposal.accepted = false;
+  proposal.pose.translation.z() += 5;
+  refined.push_back(proposal);
+  r.refined = refined;
+  r.out = dir.path() / "refined.pcd";
+  EXPECT_EQ(buildSceneMapFiles(r, job).refinedFrames, 2u);
+  EXPECT_LT(highest(r.out), 0.051f);
+}
+
 TEST(CaptureSteps, MapOfAFolderWithoutTrajectoryNamesTheFile) {
   test::TempDir dir("capture_map_bad");
   const fs::path seq = floorSequence(dir.path());
