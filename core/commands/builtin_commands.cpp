@@ -27,6 +27,7 @@ void registerBuiltinCommands() {
   registerMapCommand();
   registerRegisterCommand();
   registerTrajcheckCommand();
+  registerMakeLabelsCommand();
 }
 
 }  // namespace s4d::cli

@@ -21,5 +21,6 @@ void registerFitCommand();
 void registerMapCommand();
 void registerRegisterCommand();
 void registerTrajcheckCommand();
+void registerMakeLabelsCommand();
 
 }  // namespace s4d::cli
