@@ -20,6 +20,14 @@ std::vector<CaptureHint> captureHints(const SequenceLayout& l) {
         {"no IMU motion (mocap_data/*.npz or labels)",
          l.mocapBvh.empty() ? "needs a BVH in mocap_data/" : "run Capture > Convert BVH to SMPL",
          !l.mocapBvh.empty(), CaptureStep::ConvertBvh});
+  if (l.labels.empty()) {
+    const bool motion = !l.imuNpz.empty();
+    out.push_back({"no labels (<seq>_labels.pkl: the sync, fit and export read them)",
+                   !lidar   ? noLidar
+                   : motion ? "run Capture > Write labels (again after the sync and R_WI)"
+                            : "run Capture > Convert BVH to SMPL, then Capture > Write labels",
+                   lidar && motion, CaptureStep::WriteLabels});
+  }
   return out;
 }
 

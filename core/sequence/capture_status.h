@@ -11,7 +11,7 @@
 
 namespace s4d {
 
-enum class CaptureStep { BuildSceneMap, DetectPeople, ConvertBvh };
+enum class CaptureStep { BuildSceneMap, DetectPeople, ConvertBvh, WriteLabels };
 
 struct CaptureHint {
   std::string missing;    // what is not there, e.g. "no scene map (lidar_data/*.ply|pcd)"
@@ -21,8 +21,9 @@ struct CaptureHint {
 };
 
 // One hint per missing part that a capture step can make, in pipeline order; empty for a
-// sequence that has them all. A missing input (no frames, no video, no BVH) makes the
-// hint not runnable and says so in `remedy`.
+// sequence that has them all. The last is the labels skeleton (Capture > Write labels), which
+// the sync, fit and export read; it needs the IMU motion and the LiDAR frames. A missing input (no
+// frames, no video, no BVH) makes the hint not runnable and says so in `remedy`.
 std::vector<CaptureHint> captureHints(const SequenceLayout& layout);
 
 // True when the folder has neither labels nor dataset_params.json: a raw capture.

@@ -36,9 +36,9 @@ TEST(CaptureStatus, RawCaptureGetsEveryStepInPipelineOrder) {
   auto hints = captureHints(l);
   EXPECT_EQ(steps(hints),
             (std::vector<CaptureStep>{CaptureStep::BuildSceneMap, CaptureStep::DetectPeople,
-                                      CaptureStep::ConvertBvh}));
+                                      CaptureStep::ConvertBvh, CaptureStep::WriteLabels}));
   for (const auto& h : hints) {
-    EXPECT_TRUE(h.runnable) << h.missing;
+    EXPECT_EQ(h.runnable, h.step != CaptureStep::WriteLabels) << h.missing;  // needs the npz
     EXPECT_NE(h.remedy.find("Capture >"), std::string::npos) << h.remedy;
   }
 
@@ -47,7 +47,13 @@ TEST(CaptureStatus, RawCaptureGetsEveryStepInPipelineOrder) {
   touch(seq / "seq007_raw_detections_hog_mot.txt");
   touch(seq / "mocap_data" / "seq007_raw_second.npz");
   l = discoverSequence(seq);
-  EXPECT_TRUE(captureHints(l).empty());
+  hints = captureHints(l);
+  ASSERT_EQ(hints.size(), 1u);
+  EXPECT_EQ(hints[0].step, CaptureStep::WriteLabels);
+  EXPECT_TRUE(hints[0].runnable);
+  EXPECT_NE(hints[0].remedy.find("Capture > Write labels"), std::string::npos);
+  touch(seq / "seq007_raw_labels.pkl");
+  EXPECT_TRUE(captureHints(discoverSequence(seq)).empty());
   EXPECT_EQ(l.sceneMap.filename(), "seq007_raw_map.pcd");
   EXPECT_EQ(l.detectionsMot.filename(), "seq007_raw_detections_hog_mot.txt");
   EXPECT_EQ(l.imuNpz.filename(), "seq007_raw_second.npz");
@@ -58,11 +64,12 @@ TEST(CaptureStatus, MissingInputsMakeStepsNotRunnable) {
   const fs::path seq = dir.path() / "empty_seq";
   fs::create_directories(seq);
   const auto hints = captureHints(discoverSequence(seq));
-  ASSERT_EQ(hints.size(), 3u);
+  ASSERT_EQ(hints.size(), 4u);
   for (const auto& h : hints) EXPECT_FALSE(h.runnable) << h.missing;
   EXPECT_NE(hints[0].remedy.find("lidar_trajectory.txt"), std::string::npos);
   EXPECT_NE(hints[1].remedy.find("video"), std::string::npos);
   EXPECT_NE(hints[2].remedy.find("BVH"), std::string::npos);
+  EXPECT_NE(hints[3].remedy.find("lidar_trajectory.txt"), std::string::npos);
 }
 
 TEST(CaptureStatus, LabelledSequenceNeedsNoDetectionsOrMotion) {
@@ -102,7 +109,7 @@ TEST(SequenceLayout, TimedPcdsDirectlyInLidarDataAreTheFrames) {
   l = discoverSequence(seq);
   EXPECT_EQ(l.sceneMap.filename(), "seq008_flat_map.pcd");
   EXPECT_EQ(l.lidarFramesDir, l.root / "lidar_data");
-  EXPECT_EQ(captureHints(l).size(), 2u);  // detections and motion; the map is there
+  EXPECT_EQ(captureHints(l).size(), 3u);  // detections, motion, labels; the map is there
 
   // lidar_frames_rot/ wins when both exist; a folder with only a map has no frames.
   fs::create_directories(seq / "lidar_data" / "lidar_frames_rot");
