@@ -21,6 +21,7 @@
 #include "app/window/main_window.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/base/log.h"
+#include "core/commands/capture_labels.h"
 #include "core/commands/capture_steps.h"
 #include "core/mapping/map_input.h"
 #include "core/mapping/refined_trajectory.h"
@@ -53,6 +54,8 @@ CaptureController::CaptureController(MainWindow* window) : QObject(window), wind
       a->add("capture.detect", tr("Detect &people"), cat, QKeySequence(tr("Ctrl+Shift+P")));
   QAction* bvh =
       a->add("capture.bvh", tr("Convert &BVH to SMPL"), cat, QKeySequence(tr("Ctrl+Shift+B")));
+  QAction* labels = a->add("capture.labels", tr("Write &labels (for sync, fit, export)"), cat,
+                           QKeySequence(tr("Ctrl+Shift+L")));
   QAction* accept = a->add("capture.acceptRefined", tr("&Accept refined poses (loop range)"), cat,
                            QKeySequence(tr("Ctrl+Shift+A")));
   QAction* cancel = a->add("capture.cancel", tr("&Cancel the capture step"), cat);
@@ -60,11 +63,12 @@ CaptureController::CaptureController(MainWindow* window) : QObject(window), wind
   connect(check, &QAction::triggered, this, [this] { checkTrajectory(); });
   connect(detect, &QAction::triggered, this, [this] { detectPeople(); });
   connect(bvh, &QAction::triggered, this, &CaptureController::convertBvh);
+  connect(labels, &QAction::triggered, this, &CaptureController::writeLabels);
   connect(accept, &QAction::triggered, this, &CaptureController::acceptRefinedInLoop);
   connect(cancel, &QAction::triggered, this, &CaptureController::cancelRunning);
   auto* menu = new QMenu(tr("&Capture"), window);
   menu->setObjectName("captureMenu");
-  menu->addActions({map, check, detect, bvh});
+  menu->addActions({map, check, detect, bvh, labels});
   menu->addSeparator();
   menu->addActions({accept, cancel});
   QMenu* review = window->findChild<QMenu*>("reviewMenu");
@@ -204,6 +208,13 @@ int CaptureController::buildSceneMap(const CaptureMapSettings& settings) {
       (settings.mesh && !mayWrite(qs(capture::defaultMeshPath(request->sequence)))))
     return refuse("map", tr("The scene map was not rebuilt: its file exists.")), 0;
   request->overwrite = true;
+  if (ProjectSession* project = window_->project()) {
+    try {  // frames at their accepted refined poses
+      request->refined = mapping::readRefinedPoses(project->store());
+    } catch (const std::exception& e) {
+      return refuse("map", QString::fromUtf8(e.what())), 0;
+    }
+  }
   auto outcome = std::make_shared<capture::MapBuildOutcome>();
   return submit(
       "map", tr("Building the scene map"),
@@ -216,6 +227,8 @@ int CaptureController::buildSceneMap(const CaptureMapSettings& settings) {
                         .arg(outcome->stats.framesUsed)
                         .arg(outcome->stats.carvedVoxels)
                         .arg(qs(outcome->map.filename()));
+        if (outcome->refinedFrames)
+          m += tr(" (%1 frames at accepted refined poses)").arg(outcome->refinedFrames);
         if (!outcome->mesh.empty())
           m += tr("; mesh %1 faces -> %2")
                    .arg(outcome->meshStats.faces)
@@ -309,6 +322,48 @@ int CaptureController::convertBvh() {
             .arg(outcome->result.motion.size())
             .arg(outcome->result.motion.framerate, 0, 'f', 1)
             .arg(qs(outcome->out.filename()));
+      },
+      true);
+}
+
+int CaptureController::writeLabels() {
+  const Sequence* seq = window_->sequenceView()->sequence();
+  if (!seq) return refuse("labels", tr("Open a sequence first.")), 0;
+  const SequenceLayout& layout = seq->layout();
+  if (layout.imuNpz.empty())
+    return refuse("labels", tr("%1: no IMU motion (mocap_data/*.npz); run Capture > Convert BVH "
+                               "to SMPL first")
+                                .arg(qs(layout.root))),
+           0;
+  auto request = std::make_shared<capture::CaptureLabelsRequest>();
+  request->sequence = layout.root;
+  if (ProjectSession* project = window_->project()) {
+    try {  // the IMU clock, R_WI and accepted refined poses, read here on the GUI thread
+      capture::readProjectInputs(project->store(), *request);
+    } catch (const std::exception& e) {
+      return refuse("labels", QString::fromUtf8(e.what())), 0;
+    }
+  }
+  if (!mayWrite(qs(capture::defaultLabelsPath(request->sequence))))
+    return refuse("labels", tr("The labels were not replaced: their file exists.")), 0;
+  request->overwrite = true;
+  auto outcome = std::make_shared<capture::CaptureLabelsOutcome>();
+  return submit(
+      "labels", tr("Writing the labels"),
+      [request, outcome](JobContext& job) {
+        *outcome = capture::writeCaptureLabels(*request, job);
+      },
+      [outcome] {
+        QString m = tr("Labels: %1 of %2 LiDAR frames with the IMU motion%3%4, %5 with performer "
+                       "points -> %6")
+                        .arg(outcome->labelledFrames)
+                        .arg(outcome->lidarFrames)
+                        .arg(outcome->synced ? tr(" (synced)") : tr(" (not synced)"))
+                        .arg(outcome->placed ? tr(" placed by R_WI") : QString())
+                        .arg(outcome->pointFrames)
+                        .arg(qs(outcome->out.filename()));
+        for (const auto& note : outcome->notes) m += "; " + QString::fromStdString(note);
+        return m;
       },
       true);
 }

@@ -9,6 +9,9 @@
 //   Detect people (Ctrl+Shift+P): HOG boxes as <seq>_detections_hog_mot.txt, where the
 //     tracker (Tracks > Ctrl+T) finds them once the sequence is reopened.
 //   Convert BVH to SMPL (Ctrl+Shift+B): mocap_data/<bvh stem>.npz, the IMU motion.
+//   Write labels (Ctrl+Shift+L): <seq>_labels.pkl from the npz, the trajectory (accepted
+//     refined poses in place) and the project's IMU clock and R_WI (capture_labels.h), so the
+//     sync, fit and export run on the raw capture; written again after the sync / R_WI.
 //   Accept refined poses (Ctrl+Shift+A): the proposals in the loop range (or all frames),
 //     one undoable step; the sensor trajectory layer shows the refined trajectory.
 // When a sequence opens, what a raw capture still lacks is listed in the inspector.
@@ -43,6 +46,7 @@ class CaptureController : public QObject {
   int checkTrajectory(const mapping::TrajectoryCheckOptions& options = {});
   int detectPeople(int stride = 5);
   int convertBvh();
+  int writeLabels();
   // Accepts the traj.refined proposals of frames first..last (one undoable step). Returns the
   // number accepted (0: none there; the status says so).
   int acceptRefined(int first, int last);
@@ -61,7 +65,7 @@ class CaptureController : public QObject {
   int runningJob() const { return running_; }
 
  signals:
-  // `step` is map | trajcheck | detect | bvh | accept.
+  // `step` is map | trajcheck | detect | bvh | labels | accept.
   void stepFinished(const QString& step, const QString& message);
   void stepFailed(const QString& step, const QString& message, bool cancelled);
 

@@ -5,7 +5,10 @@
 // Build scene map writes the map and mesh and the scene layer loads it; Check trajectory stores
 // review items for the moved frame (undoable); accepting the refined poses of a range is one undo
 // step (the proposed pose takes the 0.3 m back out); a cancelled map build writes nothing; a
-// corrupt BVH is an error naming the file.
+// corrupt BVH is an error naming the file. Then the rest of the raw capture's path: Write
+// labels (Ctrl+Shift+L) makes the labels skeleton with the accepted refined pose; the Sync dock
+// detects and fits the clocks on it; the labels are written again with the IMU clock; the Fit
+// dock fits a short segment through the fit's one input path (the labels).
 #include <QAction>
 #include <QSignalSpy>
 #include <QTest>
@@ -17,11 +20,14 @@
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
 #include "app/window/capture_controller.h"
+#include "app/window/fit_controller.h"
 #include "app/window/main_window.h"
 #include "app/window/scene_layer_data.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
+#include "app/window/sync_controller.h"
 #include "core/formats/trajectory_io.h"
+#include "core/labels/labels.h"
 #include "core/mapping/map_input.h"
 #include "core/pointcloud/pcd.h"
 #include "core/project/annotation_kinds.h"
@@ -101,12 +107,13 @@ class CaptureControllerTest : public QObject {
     QVERIFY(seq->layout().labels.empty());
     QVERIFY(seq->lidarFrameCount() > 80);  // 5 s at 20 Hz
     const QStringList hints = capture_->hints();
-    QCOMPARE(hints.size(), 3);
+    QCOMPARE(hints.size(), 4);
     QVERIFY2(hints.join("\n").contains("Capture > Detect people"), qPrintable(hints.join("\n")));
+    QVERIFY(hints.join("\n").contains("Capture > Write labels"));
     QVERIFY(hints.join("\n").contains("Capture > Convert BVH to SMPL"));
     QVERIFY(w_->sequenceView()->sceneLayers()->data()->imu.empty());
     for (const char* id : {"capture.map", "capture.trajcheck", "capture.detect", "capture.bvh",
-                           "capture.acceptRefined"})
+                           "capture.labels", "capture.acceptRefined"})
       QVERIFY2(w_->actions()->action(id) && !w_->actions()->action(id)->shortcut().isEmpty(), id);
     QCOMPARE(w_->actions()->action("capture.map")->shortcut(), QKeySequence(tr("Ctrl+Shift+M")));
   }
@@ -124,7 +131,7 @@ class CaptureControllerTest : public QObject {
     QVERIFY(!data->imu.empty());
     QCOMPARE(data->imu.rowAt(0), 0);
     QCOMPARE(data->imu.rowAt(20), 100);  // 1 s into the LiDAR: the 100 Hz mocap's sample 100
-    QCOMPARE(capture_->hints().size(), 2);
+    QCOMPARE(capture_->hints().size(), 3);
   }
 
   void detectPeopleWritesDetectionsTheTrackerFinds() {
@@ -155,7 +162,8 @@ class CaptureControllerTest : public QObject {
     QCOMPARE(w_->sequenceView()->sequence()->layout().sceneMap, map);
     QVERIFY(w_->sequenceView()->sceneLayers()->data()->sceneLod);
     QTRY_COMPARE(w_->playback()->currentFrame(), 12);  // the playhead stays
-    QVERIFY(capture_->hints().isEmpty());
+    QCOMPARE(capture_->hints().size(), 1);             // the labels are still to write
+    QVERIFY(capture_->hints().at(0).contains("Write labels"));
   }
 
   void cancelledMapBuildWritesNothing() {
@@ -221,6 +229,73 @@ class CaptureControllerTest : public QObject {
              qPrintable(QString::fromStdString(pose.dump())));
     QVERIFY(w_->project()->undo());
     QCOMPARE(state(), QString("proposed"));
+  }
+
+  // Ctrl+Shift+L before the sync: the skeleton with the accepted refined pose of the moved
+  // frame, the mocap taken to start with the first LiDAR frame; the sequence is no longer raw.
+  void writeLabelsMakesTheSkeleton() {
+    QVERIFY(capture_->acceptRefined(int(kMovedFrame), int(kMovedFrame)) == 1);
+    QSignalSpy finished(capture_, &app::CaptureController::stepFinished);
+    w_->actions()->action("capture.labels")->trigger();
+    QVERIFY(capture_->runningJob() != 0);
+    waitFinished(finished, true);
+    const QString message = finished.at(0).at(1).toString();
+    QVERIFY2(message.contains("not synced"), qPrintable(message));
+    const fs::path file = seq_ / "seq005_raw_labels.pkl";
+    QCOMPARE(w_->sequenceView()->sequence()->layout().labels, file);
+    QVERIFY(capture_->hints().isEmpty());
+    const labels::Labels L = labels::readLabels(file);
+    const auto& given = w_->sequenceView()->sequence()->lidarTrajectory();
+    QCOMPARE(L.frameNum.size(), given.size());
+    QVERIFY(std::abs(L.firstPerson.lidarTraj[kMovedFrame][1] -
+                     (given[kMovedFrame].translation.x() - 0.3)) < 0.1);
+    QVERIFY(L.secondPerson.pointFrame.size() > L.frameNum.size() / 2);
+    QVERIFY(!w_->sequenceView()->sceneLayers()->data()->imu.empty());
+  }
+
+  // The Sync dock works on the skeleton: jumps detected, accepted, the clocks fitted and
+  // stored; writing the labels again takes the IMU clock.
+  void syncThenWriteLabelsAgain() {
+    auto* sync = w_->findChild<app::SyncController*>();
+    QVERIFY(sync);
+    QSignalSpy ready(sync, &app::SyncController::suggestionsReady);
+    QVERIFY(sync->detectSuggestions());
+    QVERIFY(ready.wait(240000));
+    QVERIFY2(ready.at(0).at(0).toInt() > 0, "no sync suggestions");
+    QVERIFY(sync->acceptAll());
+    QVERIFY(sync->fitClocks());
+    ProjectStore& store = w_->project()->store();
+    const auto mocap = store.get(annotation_kinds::kClockModel, "mocap");
+    QVERIFY2(mocap, "no IMU clock stored");
+    // The generator's IMU clock: t_lidar = (1 + drift) t_imu + lidarStart + imuOffset.
+    const double t0 = w_->sequenceView()->sequence()->lidarTimes().front();
+    const auto clock = nlohmann::json::parse(*mocap);
+    const double offset = clock["offset"].get<double>() - t0;
+    QVERIFY2(std::abs(offset - synth::lightSynthOptions(5.0).imuOffset) < 0.05,
+             qPrintable(QString::fromStdString(mocap->substr(0, 200))));
+
+    capture_->setConfirmOverwrite([](const QString&) { return true; });
+    QSignalSpy finished(capture_, &app::CaptureController::stepFinished);
+    QVERIFY(capture_->writeLabels());
+    waitFinished(finished, true);
+    capture_->setConfirmOverwrite({});
+    const QString message = finished.at(0).at(1).toString();
+    QVERIFY2(message.contains("(synced)"), qPrintable(message));
+  }
+
+  // The Fit dock fits a short segment of the raw capture (loadFitInput reads the skeleton).
+  void fitAShortSegment() {
+    auto* fitter = w_->findChild<app::FitController*>();
+    QVERIFY(fitter);
+    QSignalSpy stored(fitter, &app::FitController::fitStored);
+    QSignalSpy failed(fitter, &app::FitController::fitFailed);
+    QVERIFY(fitter->fitFrames(30, 39));
+    QTRY_VERIFY_WITH_TIMEOUT(stored.count() + failed.count() > 0, 240000);
+    QVERIFY2(failed.isEmpty(), failed.isEmpty() ? "" : qPrintable(failed.at(0).at(0).toString()));
+    QCOMPARE(fitter->summaries().size(), std::size_t(1));
+    QCOMPARE(fitter->summaries()[0].first, 30);
+    QCOMPARE(fitter->summaries()[0].last, 39);
+    QVERIFY(fitter->summaries()[0].finalLoss <= fitter->summaries()[0].initialLoss);
   }
 
   void corruptBvhIsAnErrorNamingTheFile() {
