@@ -186,6 +186,7 @@ void SceneLayersController::clear() {
   setAcceptedFitMotion(nullptr);
   sequence_.reset();
   frame_ = -1;
+  bodyFrameRequested_ = -1;
   hasFollowAnchor_ = false;
   scene_->clear();
   mesh_->clear();
@@ -270,6 +271,7 @@ void SceneLayersController::applyFrame() {
   const bool wantBodies = (visible_[SceneLayerIds::imuBody] && !data_->imu.empty()) ||
                           (visible_[SceneLayerIds::truthBody] && !data_->truth.empty()) ||
                           (visible_[SceneLayerIds::fittedBody] && hasAcceptedFit());
+  bodyFrameRequested_ = wantBodies ? frame_ : -1;
   if (wantBodies) bodyWorker_->request(frame_);
   requestRender();
 }
@@ -277,6 +279,7 @@ void SceneLayersController::applyFrame() {
 void SceneLayersController::onBodies(std::shared_ptr<const BodyMeshes> bodies,
                                      qulonglong generation) {
   if (generation != generation_) return;
+  if (bodies->frame == bodyFrameRequested_) bodyFrameRequested_ = -1;
   auto show = [&](ui::BodyMeshLayer& layer, const std::optional<VertexMatrix>& v) {
     if (v)
       layer.setVertices(*v, bodies->frame);

@@ -107,6 +107,8 @@ class SceneLayersController : public QObject {
   ui::ViewportPicker* picker() const;
   // Blocks until loading and skinning are idle (tests only), then delivers their results.
   void waitForIdle();
+  // The bodies of the current frame were asked of the worker and have not been shown yet.
+  bool bodiesPending() const { return bodyFrameRequested_ >= 0; }
 
  signals:
   void dataLoaded();
@@ -148,6 +150,7 @@ class SceneLayersController : public QObject {
   std::map<QString, QAction*> toggles_;
   qulonglong generation_ = 0;
   int frame_ = -1;
+  int bodyFrameRequested_ = -1;  // -1: none outstanding
   int lidarColourBy_ = 0;
   bool follow_ = false;
   bool hasFollowAnchor_ = false;

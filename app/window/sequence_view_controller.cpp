@@ -18,6 +18,13 @@
 #include "widgets/viewport/viewport_widget.h"
 
 namespace s4d::app {
+namespace {
+
+// A step draws the 3D view once its cloud and bodies are in, or this long after the step if
+// one is late (scrubbing still shows frames): not once per piece as each arrives.
+constexpr int kStepRenderDeadlineMs = 40;
+
+}  // namespace
 
 SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject* parent)
     : QObject(parent), panes_(panes), cloudWorker_(std::make_unique<ui::LatestRequestWorker>()) {
@@ -28,6 +35,8 @@ SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject
   connect(panes_.playback, &ui::PlaybackController::currentFrameChanged, this,
           &SequenceViewController::onFrameChanged);
   connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback, &ui::PlaybackController::seekTime);
+  connect(sceneLayers_.get(), &SceneLayersController::bodiesShown, this,
+          &SequenceViewController::releaseRendersIfFrameComplete);
 }
 
 SequenceViewController::~SequenceViewController() {
@@ -124,6 +133,7 @@ void SequenceViewController::setLaneExtras(int imuFrames, double imuRate,
 
 void SequenceViewController::onFrameChanged(int frame, double time) {
   if (!sequence_) return;
+  panes_.viewport->holdRenders(kStepRenderDeadlineMs);
   if (frame < static_cast<int>(sequence_->lidarFrameCount())) {
     wantedLidarFrame_ = frame;
     cloudWorker_->request(frame);
@@ -137,6 +147,12 @@ void SequenceViewController::onFrameChanged(int frame, double time) {
   panes_.timeline->setPlayheadTime(time);
   updateInspector(frame, time);
   panes_.viewport->requestRender();
+  releaseRendersIfFrameComplete();
+}
+
+void SequenceViewController::releaseRendersIfFrameComplete() {
+  if (lidarLayer_->tag() == wantedLidarFrame_ && !sceneLayers_->bodiesPending())
+    panes_.viewport->releaseRenders();
 }
 
 void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const PointCloud> cloud,
@@ -144,6 +160,7 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
   if (!sequence_) return;
   if (!error.isEmpty()) {
     panes_.inspector->setSection(tr("Frame"), {{tr("error"), error}});
+    panes_.viewport->releaseRenders();
     return;
   }
   lidarLayer_->setCloud(*cloud, frame);
@@ -152,6 +169,7 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
     panes_.viewport->resetCamera();
   }
   panes_.viewport->requestRender();
+  releaseRendersIfFrameComplete();
   emit lidarFrameShown(frame);
 }
 

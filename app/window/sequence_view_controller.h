@@ -89,6 +89,8 @@ class SequenceViewController : public QObject {
   void onFrameChanged(int frame, double time);
   void onCloudLoaded(int frame, std::shared_ptr<const s4d::PointCloud> cloud, QString error);
   void onVideoFrame(int frame, QImage image, QString error);
+  // Draws the held 3D view once the wanted frame's cloud and bodies are shown.
+  void releaseRendersIfFrameComplete();
   void buildTimelineLanes();
   void updateInspector(int frame, double time);
 

@@ -2,8 +2,10 @@
 // generated sequence: after each step (the F key's action) the LiDAR frame, the bodies, the
 // performer points, the frustum, the video frame, its overlay and the plots' playhead all
 // show the playhead's frame (video: the frame its clock model gives), and the 3D view
-// draws without VTK errors. Each step is timed until the last pane is updated (wall clock,
-// GUI-thread CPU and process CPU), and the 3D view's own GL draw separately.
+// draws without VTK errors. Each step is timed until the last pane is updated and the 3D
+// view has drawn it (wall clock, GUI-thread CPU and process CPU), the 3D view's own GL draw
+// separately, and the GUI thread's CPU is broken down by receiver and event. A scripted
+// scrub prints the longest event-loop stall. Timings are printed, never asserted.
 // S4D_MEASURE_SEQUENCE=DIR measures another sequence (e.g. a 1080p, 130k-point one).
 #include <time.h>
 
@@ -15,6 +17,7 @@
 #include <QTest>
 #include <QTimer>
 #include <algorithm>
+#include <cmath>
 
 #include "app/window/action_registry.h"
 #include "app/window/main_window.h"
@@ -24,6 +27,7 @@
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "gui_thread_profile.h"
 #include "tests/support/test_support.h"
 #include "vtk_error_guard.h"
 #include "widgets/layers/body_mesh_layer.h"
@@ -31,6 +35,7 @@
 #include "widgets/layers/human_points_layer.h"
 #include "widgets/panels/plot_panel.h"
 #include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
 #include "widgets/video/video_pane.h"
 #include "widgets/viewport/viewport_widget.h"
 #include "widgets/viewport/vtk_gl_widget.h"
@@ -43,6 +48,26 @@ double cpuMs(clockid_t id) {
   timespec ts{};
   clock_gettime(id, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+test::ProfilingApplication* profilingApp() {
+  return static_cast<test::ProfilingApplication*>(QCoreApplication::instance());
+}
+
+// The GUI thread's CPU per step by receiver and event, largest first (what to cut next).
+void printProfile(const char* what, int steps, double directMs) {
+  QString text = QString("%1: GUI-thread CPU per step by receiver:event: step call %2 ms")
+                     .arg(what)
+                     .arg(directMs / steps, 0, 'f', 2);
+  int shown = 0;
+  for (const auto& c : profilingApp()->profile()) {
+    if (++shown > 14 || c.ms / steps < 0.05) break;
+    text += QString("; %1 %2 (%3x)")
+                .arg(QString::fromStdString(c.key))
+                .arg(c.ms / steps, 0, 'f', 2)
+                .arg(static_cast<double>(c.count) / steps, 0, 'f', 1);
+  }
+  qInfo("%s", qPrintable(text));
 }
 
 struct Stats {
@@ -123,12 +148,15 @@ class FrameStepGlTest : public QObject {
     Stats wall, guiCpu, processCpu, gl;
     const int steps = std::min(40, frames - 12);
     QAction* next = w.actions()->action("play.next");
+    profilingApp()->startProfile();
+    double directMs = 0;  // the step's own call (not inside an event)
     for (int i = 1; i <= steps; ++i) {
       const int frame = 10 + i;
       QElapsedTimer clock;
       const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID), proc0 = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
       clock.start();
       next->trigger();
+      directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
       QCOMPARE(w.playback()->currentFrame(), frame);
       const int video = view->videoFrameForCurrentTime();
       if (!settled(frame, video)) {
@@ -144,6 +172,10 @@ class FrameStepGlTest : public QObject {
         QTimer::singleShot(20000, &loop, &QEventLoop::quit);
         loop.exec();
         for (auto& conn : c) disconnect(conn);
+      }
+      if (w.viewport()->renderPending()) {  // until the 3D view has shown the frame too
+        QSignalSpy drawn(w.viewport(), &ui::ViewportWidget::rendered);
+        drawn.wait(20000);
       }
       wall.values.push_back(clock.nsecsElapsed() * 1e-6);
       guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
@@ -161,11 +193,16 @@ class FrameStepGlTest : public QObject {
                               .arg(w.videoPane()->frameIndex())
                               .arg(video)));
       QCOMPARE(panes->plotPanel()->playheadTime(), w.playback()->currentTime());
+      profilingApp()->stopProfile();
       clock.start();
+      w.viewport()->requestRender();  // the step drew already: draw again to time the GL draw
       const QImage img = w.viewport()->grabImage();  // renders the 3D view and reads it back
       gl.values.push_back(clock.nsecsElapsed() * 1e-6);
       QVERIFY(!img.isNull());
+      profilingApp()->startProfile(false);
     }
+    profilingApp()->stopProfile();
+    printProfile("frame step", steps, directMs);
     qInfo(
         "frame step over %d steps (%zu-point frames, %s video): every pane updated after "
         "median %.1f ms, mean %.1f ms, max %.1f ms wall; GUI thread CPU mean %.1f ms max %.1f "
@@ -180,11 +217,79 @@ class FrameStepGlTest : public QObject {
         gl.median(), gl.max());
     QCOMPARE(vtkErrors_->errors, 0);
   }
+
+  // Scrubs back and forth across the whole timeline at 60 Hz (the timeline's scrub signal,
+  // as a mouse drag emits it) for 3 s (10 s with S4D_MEASURE=1) and prints the longest
+  // event-loop stall; then every pane must catch up with where the scrub stopped.
+  void scrubbingKeepsTheEventLoopResponsive() {
+    app::MainWindow w;
+    w.setProjectFileOverride(QString::fromStdString((dir_->path() / "scrub.s4dproj").string()));
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
+    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
+    QSignalSpy loaded(layers, &app::SceneLayersController::dataLoaded);
+    w.openSequence(seq_);
+    QVERIFY(extras.count() > 0 || extras.wait(120000));
+    QVERIFY(loaded.count() > 0 || loaded.wait(120000));
+    for (const char* id : {"overlay.boxes", "overlay.lidar", "overlay.mesh"})
+      w.actions()->action(id)->setChecked(true);
+    const std::vector<double>& times = w.playback()->frameTimes();
+    QVERIFY(times.size() > 20);
+    const double begin = times.front(), end = times.back();
+    const double seconds = qEnvironmentVariableIntValue("S4D_MEASURE") ? 10.0 : 3.0;
+    ui::TimelineWidget* timeline = w.timeline();
+    test::StallMeter stall;
+    QElapsedTimer clock;
+    QTimer mouse;
+    mouse.setInterval(16);
+    long moves = 0;
+    double lastTime = begin;
+    connect(&mouse, &QTimer::timeout, [&] {
+      // A triangle wave: the whole timeline in 2.5 s, then back.
+      const double phase = std::fmod(clock.nsecsElapsed() * 1e-9 / 2.5, 2.0);
+      lastTime = begin + (end - begin) * (phase < 1.0 ? phase : 2.0 - phase);
+      emit timeline->scrubbed(lastTime);
+      ++moves;
+    });
+    QSignalSpy lidarShown(w.sequenceView(), &app::SequenceViewController::lidarFrameShown);
+    QSignalSpy videoShown(w.sequenceView(), &app::SequenceViewController::videoFrameShown);
+    QSignalSpy drawn(w.viewport(), &ui::ViewportWidget::rendered);
+    const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID);
+    clock.start();
+    stall.start();
+    mouse.start();
+    QTest::qWait(static_cast<int>(seconds * 1000));
+    mouse.stop();
+    stall.stop();
+    const double wallMs = clock.nsecsElapsed() * 1e-6;
+    const double guiMs = cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
+    qInfo(
+        "scrub %.1f s (%ld playhead moves, %zu-point frames): longest event-loop stall %.1f ms "
+        "(%ld loop turns); GUI thread busy %.0f%% of the time; shown: %d LiDAR frames, %d video "
+        "frames, %d 3D draws",
+        wallMs / 1000, moves, w.sequenceView()->sequence()->lidarFrame(0)->size(),
+        stall.longestMs(), stall.ticks(), 100.0 * guiMs / wallMs,
+        static_cast<int>(lidarShown.count()), static_cast<int>(videoShown.count()),
+        static_cast<int>(drawn.count()));
+    QVERIFY(moves > 0);  // how many depends on the machine's load: printed, not asserted
+    // Where the scrub stopped, every pane catches up.
+    const int frame = w.playback()->currentFrame();
+    QCOMPARE(frame, w.playback()->frameNearest(lastTime));
+    app::SequenceViewController* view = w.sequenceView();
+    QTRY_VERIFY_WITH_TIMEOUT(view->shownLidarFrame() == frame &&
+                                 layers->humanPoints()->frame() == frame &&
+                                 w.reviewPanes()->overlayLidarFrame() == frame &&
+                                 (w.videoPane()->frameIndex() == view->videoFrameForCurrentTime()),
+                             30000);
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
 };
 
 int main(int argc, char** argv) {
   ui::VtkGlWidget::prepareApplication();
-  QApplication app(argc, argv);
+  test::ProfilingApplication app(argc, argv);
   FrameStepGlTest test;
   return QTest::qExec(&test, argc, argv);
 }

@@ -6,7 +6,7 @@
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkFloatArray.h>
-#include <vtkIdTypeArray.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -37,7 +37,20 @@ PointCloudLayer::PointCloudLayer(vtkRenderer* renderer, QString name)
       name_(std::move(name)),
       data_(vtkSmartPointer<vtkPolyData>::New()),
       mapper_(vtkSmartPointer<vtkPolyDataMapper>::New()),
-      actor_(vtkSmartPointer<vtkActor>::New()) {
+      actor_(vtkSmartPointer<vtkActor>::New()),
+      xyz_(vtkSmartPointer<vtkFloatArray>::New()),
+      offsets_(vtkSmartPointer<vtkTypeInt64Array>::New()),
+      connectivity_(vtkSmartPointer<vtkTypeInt64Array>::New()),
+      colours_(vtkSmartPointer<vtkUnsignedCharArray>::New()) {
+  xyz_->SetNumberOfComponents(3);
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz_);
+  data_->SetPoints(points);
+  vtkNew<vtkCellArray> verts;
+  data_->SetVerts(verts);
+  colours_->SetName("colours");
+  colours_->SetNumberOfComponents(3);
+  data_->GetPointData()->SetScalars(colours_);
   mapper_->SetInputData(data_);
   mapper_->SetScalarModeToUsePointData();
   actor_->SetMapper(mapper_);
@@ -52,24 +65,23 @@ PointCloudLayer::~PointCloudLayer() { renderer_->RemoveActor(actor_); }
 void PointCloudLayer::setCloud(const PointCloud& cloud, int tag) {
   tag_ = tag;
   count_ = cloud.size();
-  vtkNew<vtkFloatArray> xyz;
-  xyz->SetNumberOfComponents(3);
-  xyz->SetNumberOfTuples(static_cast<vtkIdType>(count_));
-  std::copy_n(reinterpret_cast<const float*>(cloud.xyz.data()), 3 * count_, xyz->GetPointer(0));
-  vtkNew<vtkPoints> points;
-  points->SetData(xyz);
-  // One vertex cell per point, built from offsets/connectivity arrays without per-cell calls.
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfValues(static_cast<vtkIdType>(count_ + 1));
-  connectivity->SetNumberOfValues(static_cast<vtkIdType>(count_));
-  for (vtkIdType i = 0; i <= static_cast<vtkIdType>(count_); ++i) offsets->SetValue(i, i);
-  for (vtkIdType i = 0; i < static_cast<vtkIdType>(count_); ++i) connectivity->SetValue(i, i);
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(offsets, connectivity);
-  data_->SetPoints(points);
-  data_->SetVerts(verts);
-  intensity_ = cloud.intensity;
-  ring_ = cloud.ring;
+  const auto n = static_cast<vtkIdType>(count_);
+  if (xyzBuffer_.size() < 3 * count_ + 3) xyzBuffer_.resize(3 * count_ + 3);
+  std::copy_n(reinterpret_cast<const float*>(cloud.xyz.data()), 3 * count_, xyzBuffer_.data());
+  xyz_->SetArray(xyzBuffer_.data(), 3 * n, 1);  // 1: VTK must not free the buffer
+  data_->GetPoints()->Modified();
+  // One vertex cell per point: offsets 0..n and connectivity 0..n-1 are the same identity
+  // range, so both view one buffer that is filled once and only grows.
+  if (static_cast<vtkIdType>(iota_.size()) < n + 1) {
+    const std::size_t old = iota_.size();
+    iota_.resize(count_ + 1 + count_ / 8);  // headroom: frames vary by a few points
+    for (std::size_t i = old; i < iota_.size(); ++i) iota_[i] = static_cast<vtkTypeInt64>(i);
+  }
+  offsets_->SetArray(iota_.data(), n + 1, 1);
+  connectivity_->SetArray(iota_.data(), n, 1);
+  data_->GetVerts()->SetData(offsets_, connectivity_);
+  intensity_.assign(cloud.intensity.begin(), cloud.intensity.end());
+  ring_.assign(cloud.ring.begin(), cloud.ring.end());
   recolour();
 }
 
@@ -93,11 +105,8 @@ vtkActor* PointCloudLayer::actor() const { return actor_; }
 bool PointCloudLayer::visible() const { return actor_->GetVisibility() != 0; }
 
 void PointCloudLayer::recolour() {
-  vtkNew<vtkUnsignedCharArray> colours;
-  colours->SetName("colours");
-  colours->SetNumberOfComponents(3);
-  colours->SetNumberOfTuples(static_cast<vtkIdType>(count_));
-  unsigned char* out = colours->GetPointer(0);
+  if (colourBuffer_.size() < 3 * count_ + 3) colourBuffer_.resize(3 * count_ + 3);
+  unsigned char* out = colourBuffer_.data();
   ColourBy mode = mode_;
   if (mode == ColourBy::Intensity && intensity_.size() != count_) mode = ColourBy::Height;
   if (mode == ColourBy::Ring && ring_.size() != count_) mode = ColourBy::Height;
@@ -108,17 +117,20 @@ void PointCloudLayer::recolour() {
       out[3 * i + 2] = solid_.blue();
     }
   } else if (mode == ColourBy::Height) {
-    const float* p = count_ ? static_cast<vtkFloatArray*>(data_->GetPoints()->GetData())->GetPointer(0) : nullptr;
-    // Robust range (2nd to 98th percentile) so a few stray returns do not flatten the ramp.
-    std::vector<float> z(count_);
-    for (std::size_t i = 0; i < count_; ++i) z[i] = p[3 * i + 2];
+    const float* p = xyzBuffer_.data();
+    // Robust range (2nd to 98th percentile) so a few stray returns do not flatten the ramp;
+    // taken on an even sample of at most 8k heights (the same range, a fraction of the cost).
+    const std::size_t stride = std::max<std::size_t>(1, count_ / 8192);
+    zSample_.clear();
+    for (std::size_t i = 0; i < count_; i += stride) zSample_.push_back(p[3 * i + 2]);
     float lo = 0, hi = 1;
-    if (count_ > 0) {
-      const std::size_t a = count_ / 50, b = count_ - 1 - count_ / 50;
-      std::nth_element(z.begin(), z.begin() + a, z.end());
-      lo = z[a];
-      std::nth_element(z.begin(), z.begin() + b, z.end());
-      hi = z[b];
+    if (!zSample_.empty()) {
+      const std::size_t m = zSample_.size();
+      const std::size_t a = m / 50, b = m - 1 - m / 50;
+      std::nth_element(zSample_.begin(), zSample_.begin() + a, zSample_.end());
+      lo = zSample_[a];
+      std::nth_element(zSample_.begin() + a, zSample_.begin() + b, zSample_.end());
+      hi = zSample_[b];
     }
     const float span = hi > lo ? hi - lo : 1.0f;
     for (std::size_t i = 0; i < count_; ++i) ramp((p[3 * i + 2] - lo) / span, out + 3 * i);
@@ -130,7 +142,7 @@ void PointCloudLayer::recolour() {
   } else {
     for (std::size_t i = 0; i < count_; ++i) ramp((ring_[i] % 32) / 31.0, out + 3 * i);
   }
-  data_->GetPointData()->SetScalars(colours);
+  colours_->SetArray(out, 3 * static_cast<vtkIdType>(count_), 1);
   data_->Modified();
 }
 

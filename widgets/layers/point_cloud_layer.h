@@ -1,15 +1,22 @@
 #pragma once
 // A point cloud drawn in the 3D view, coloured by height, intensity, ring or one colour.
 // The geometry is uploaded when set; changing only the colour mode re-colours in place.
+// Stepping frames reuses the layer's buffers: no VTK array is made or freed per frame.
 
 #include <QColor>
 #include <QString>
 #include <vtkSmartPointer.h>
+#include <vtkType.h>
+
+#include <vector>
 
 #include "core/model/point_cloud.h"
 
 class vtkActor;
+class vtkFloatArray;
+class vtkTypeInt64Array;
 class vtkPolyData;
+class vtkUnsignedCharArray;
 class vtkPolyDataMapper;
 class vtkRenderer;
 
@@ -44,6 +51,15 @@ class PointCloudLayer {
   vtkSmartPointer<vtkPolyData> data_;
   vtkSmartPointer<vtkPolyDataMapper> mapper_;
   vtkSmartPointer<vtkActor> actor_;
+  // VTK arrays viewing the buffers below (SetArray, never freed by VTK); the buffers only
+  // grow, so a frame of the usual size costs a copy of its points and colours, no allocation.
+  vtkSmartPointer<vtkFloatArray> xyz_;
+  vtkSmartPointer<vtkTypeInt64Array> offsets_, connectivity_;  // the cell array uses them as they are
+  vtkSmartPointer<vtkUnsignedCharArray> colours_;
+  std::vector<float> xyzBuffer_;
+  std::vector<vtkTypeInt64> iota_;  // 0, 1, 2, ...: the vertex cells' offsets and connectivity
+  std::vector<unsigned char> colourBuffer_;
+  std::vector<float> zSample_;  // scratch for the height percentiles
   std::vector<float> intensity_;
   std::vector<std::uint16_t> ring_;
   ColourBy mode_ = ColourBy::Height;

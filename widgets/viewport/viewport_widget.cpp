@@ -2,6 +2,7 @@
 
 #include <QGuiApplication>
 #include <QLabel>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -42,6 +43,10 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
     case Backend::OpenGL:
       gl_ = new VtkGlWidget(this);
       gl_->renderWindow()->AddRenderer(renderer_);
+      connect(gl_, &QOpenGLWidget::frameSwapped, this, [this] {
+        glRenderQueued_ = false;
+        emit rendered();
+      });
       surface_ = gl_;
       break;
     case Backend::Offscreen:
@@ -65,6 +70,9 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
   surface_->setObjectName(surface_->objectName().isEmpty() ? "viewportSurface" : surface_->objectName());
   layout->addWidget(surface_);
   setMinimumSize(160, 120);
+  holdTimer_ = new QTimer(this);
+  holdTimer_->setSingleShot(true);
+  connect(holdTimer_, &QTimer::timeout, this, &ViewportWidget::releaseRenders);
 }
 
 vtkRenderer* ViewportWidget::renderer() const { return renderer_.Get(); }
@@ -82,8 +90,31 @@ vtkRenderWindowInteractor* ViewportWidget::interactor() const {
 }
 
 void ViewportWidget::requestRender() {
-  if (gl_) gl_->requestRender();
+  if (held_) {
+    heldRender_ = true;
+    return;
+  }
+  if (gl_) {
+    glRenderQueued_ = true;
+    gl_->requestRender();
+  }
   if (offscreen_) offscreen_->requestRender();
+}
+
+void ViewportWidget::holdRenders(int deadlineMs) {
+  if (held_) return;
+  held_ = true;
+  holdTimer_->start(deadlineMs);
+}
+
+void ViewportWidget::releaseRenders() {
+  if (!held_) return;
+  held_ = false;
+  holdTimer_->stop();
+  if (heldRender_) {
+    heldRender_ = false;
+    requestRender();
+  }
 }
 
 void ViewportWidget::resetCamera() {

@@ -12,6 +12,7 @@ class vtkRenderer;
 class vtkRenderWindow;
 class vtkRenderWindowInteractor;
 class QLabel;
+class QTimer;
 
 namespace s4d::ui {
 
@@ -39,10 +40,21 @@ class ViewportWidget : public QWidget {
   QWidget* surfaceWidget() const { return surface_; }
 
   void requestRender();
+  // Holds renders back until releaseRenders(), or `deadlineMs` after the first hold, whichever
+  // comes first: a playhead step waits for its frame's pieces (cloud, bodies) and draws once
+  // instead of once per piece. Holding again while held keeps the first deadline.
+  void holdRenders(int deadlineMs);
+  void releaseRenders();
+  bool rendersHeld() const { return held_; }
+  // A render was asked for and not drawn yet (held, or queued for the OpenGL view).
+  bool renderPending() const { return heldRender_ || glRenderQueued_; }
   void resetCamera();
   void setViewDirection(ViewDirection direction);
   // The last rendered image (for tests and screenshots); null for the placeholder.
   QImage grabImage();
+
+ signals:
+  void rendered();  // the OpenGL view drew and showed a frame
 
  private:
   Backend backend_;
@@ -51,6 +63,8 @@ class ViewportWidget : public QWidget {
   VtkOffscreenWidget* offscreen_ = nullptr;
   QLabel* placeholder_ = nullptr;
   QWidget* surface_ = nullptr;
+  QTimer* holdTimer_ = nullptr;
+  bool held_ = false, heldRender_ = false, glRenderQueued_ = false;
 };
 
 }  // namespace s4d::ui
