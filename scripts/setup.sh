@@ -13,7 +13,7 @@ PACKAGES=(
   libsqlite3-dev zlib1g-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth x11-apps imagemagick libgl1-mesa-dri mesa-utils xdotool
+  xvfb xauth x11-apps imagemagick libgl1-mesa-dri mesa-utils xdotool liblsan0
   python3 python3-numpy ffmpeg
   # packaging checks
   desktop-file-utils appstream dpkg-dev file

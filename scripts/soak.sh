@@ -6,17 +6,25 @@
 # plus 32 MB, i.e. memory that grows with repetition instead of staying inside the caches'
 # limits.
 #
-#   scripts/soak.sh [build folder, default build]
+#   scripts/soak.sh [--gui] [build folder, default build]
 #
-# What it covers, honestly: each command is its own process, so this catches growth that
-# depends on the input or on files the previous rounds wrote (the project, exports), not
-# leaks that accumulate inside one long GUI session. The commands looped are info, sync,
-# track, eval and export (export writes the labels, tracks, trajectories and report into a
-# fresh folder each round); fit joins in when `--headless help` lists it. Scrubbing and
-# undo in the GUI are not driven here (there is no scripted GUI session yet); the SIGKILL
-# test (test_reliability) covers undo/redo on the project store.
+# What the headless soak covers, honestly: each command is its own process, so this catches
+# growth that depends on the input or on files the previous rounds wrote (the project,
+# exports), not leaks that accumulate inside one long GUI session. The commands looped are
+# info, sync, track, eval and export (export writes the labels, tracks, trajectories and
+# report into a fresh folder each round); fit joins in when `--headless help` lists it.
+#
+# --gui runs the GUI soak instead (tests/soak/soak_gui.cpp, built here on demand): ONE main
+# window under xvfb, on the same 5-minute sequence, repeating scrub / fit / accept / undo /
+# redo / export rounds for SOAK_SECONDS with its resident memory sampled after every round;
+# it fails when memory grows beyond the warm-up peak plus the caches' budgets, on any VTK
+# error or warning, and, because it runs with LeakSanitizer preloaded, on any object (VTK's
+# included) still allocated at exit (suppressions: tests/sanitizers/lsan_gui.supp, third-party
+# libraries only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+gui=0
+if [ "${1:-}" = "--gui" ]; then gui=1; shift; fi
 build="${1:-build}"
 studio="$build/bin/sloper4d-studio"
 [ -x "$studio" ] || { echo "soak: $studio not built (bash scripts/build.sh)" >&2; exit 1; }
@@ -29,6 +37,15 @@ export QT_QPA_PLATFORM=offscreen
 if [ ! -d "$seq" ]; then
   echo "soak: generating a ${SOAK_SEQUENCE_SECONDS:-300} s sequence in $seq"
   "$studio" --headless synth --out "$seq" --seconds "${SOAK_SEQUENCE_SECONDS:-300}" --seed 7 >/dev/null
+fi
+if [ "$gui" = 1 ]; then
+  ninja -C "$build" soak_gui
+  echo "soak: GUI rounds for ${duration} s (xvfb, LeakSanitizer preloaded)"
+  QT_QPA_PLATFORM=xcb S4D_SOAK_SECONDS="$duration" xvfb-run -a -s "-screen 0 1600x1000x24" \
+    env LD_PRELOAD="$(readlink -f "$(gcc -print-file-name=liblsan.so)") $(ls /usr/lib/*/dri/swrast_dri.so 2>/dev/null | head -n 1)" \
+    LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan_gui.supp:print_suppressions=0" \
+    "$build/bin/soak_gui" "$seq" "$work/gui"
+  exit $?
 fi
 help=$("$studio" --headless help 2>&1 || true)
 commands=(info sync track)

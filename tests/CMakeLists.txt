@@ -40,9 +40,36 @@ if(S4D_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# The GUI tests run with LeakSanitizer preloaded, so an object still allocated at exit (a
+# leaked vtkObject included) fails the test, as 3D Slicer's tests fail on VTK leak reports
+# (Debian's VTK is built without VTK_DEBUG_LEAKS). The Release build stays as it is: only
+# liblsan's allocator is swapped in. S4D_GUI_TEST_ENV is what each GUI test's command sets.
+option(S4D_GUI_LEAK_CHECK "Run the GUI tests with LeakSanitizer preloaded" ON)
+set(S4D_GUI_TEST_ENV "")
+if(S4D_BUILD_GUI AND S4D_GUI_LEAK_CHECK AND NOT S4D_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=liblsan.so
+                  OUTPUT_VARIABLE s4d_lsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(s4d_lsan AND EXISTS "${s4d_lsan}")
+    get_filename_component(s4d_lsan "${s4d_lsan}" REALPATH)
+    # Mesa's software GL driver is loaded with the first GL context and unloaded at exit,
+    # before the leak check runs: its globals would vanish as roots and what they hold would
+    # be reported as leaked. Preloaded, it stays mapped to the end.
+    find_file(S4D_MESA_SWRAST_DRI swrast_dri.so
+              PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib/dri NO_DEFAULT_PATH)
+    if(S4D_MESA_SWRAST_DRI)
+      string(APPEND s4d_lsan " ${S4D_MESA_SWRAST_DRI}")
+    endif()
+    set(S4D_GUI_TEST_ENV "LD_PRELOAD=${s4d_lsan}"
+        "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan_gui.supp:print_suppressions=0")
+  else()
+    message(WARNING "liblsan not found (Debian: liblsan0): GUI tests run without the leak check")
+  endif()
+endif()
+
 if(S4D_BUILD_GUI)
   add_subdirectory(widgets)
   add_subdirectory(app)
+  add_subdirectory(soak)
   add_subdirectory(plugins)
   add_subdirectory(packaging)
 endif()

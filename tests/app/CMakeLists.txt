@@ -4,7 +4,7 @@ add_executable(test_main_window test_main_window.cpp)
 set_target_properties(test_main_window PROPERTIES AUTOMOC ON)
 target_link_libraries(test_main_window PRIVATE s4d_app s4d_testsupport Qt6::Test)
 add_test(NAME test_main_window COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
-         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_main_window>)
+         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_main_window>)
 set_tests_properties(test_main_window PROPERTIES LABELS "gui;app" TIMEOUT 600)
 
 add_test(NAME test_headless_cli COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
@@ -15,12 +15,12 @@ add_executable(test_review_panes test_review_panes.cpp)
 set_target_properties(test_review_panes PROPERTIES AUTOMOC ON)
 target_link_libraries(test_review_panes PRIVATE s4d_app s4d_testsupport Qt6::Test)
 add_test(NAME test_review_panes COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
-         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_review_panes>)
+         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_review_panes>)
 set_tests_properties(test_review_panes PROPERTIES LABELS "gui;app" TIMEOUT 600)
 
 add_executable(test_eval_export test_eval_export.cpp)
 set_target_properties(test_eval_export PROPERTIES AUTOMOC ON)
 target_link_libraries(test_eval_export PRIVATE s4d_app s4d_testsupport Qt6::Test)
 add_test(NAME test_eval_export COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
-         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config $<TARGET_FILE:test_eval_export>)
+         XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_eval_export>)
 set_tests_properties(test_eval_export PROPERTIES LABELS "gui;app" TIMEOUT 600)

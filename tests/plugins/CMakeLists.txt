@@ -36,5 +36,5 @@ target_link_libraries(test_plugin_gui PRIVATE s4d_app s4d_synth s4d_testsupport 
 add_dependencies(test_plugin_gui s4d_openpose_import s4d_amass_export)
 add_test(NAME test_plugin_gui COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen
          S4D_PLUGIN_PATH=${CMAKE_BINARY_DIR}/test-plugins/none XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-tmp/xdg-config-plugins
-         $<TARGET_FILE:test_plugin_gui>)
+         ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_plugin_gui>)
 set_tests_properties(test_plugin_gui PROPERTIES LABELS "gui;plugins" TIMEOUT 300)

@@ -5,13 +5,32 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <random>
 
 namespace s4d::test {
 namespace fs = std::filesystem;
 
-fs::path sharedTestData() { return fs::path(S4D_TESTDATA_DIR); }
+// The GUI tests run with LeakSanitizer preloaded (tests/widgets/CMakeLists.txt). The programs
+// a test starts (Python with numpy, the studio) are not what that check is for: they do not
+// inherit the preload.
+const std::string kLeakCheckPreload = [] {
+  const char* preload = std::getenv("LD_PRELOAD");
+  if (!preload || !std::strstr(preload, "liblsan")) return std::string();
+  std::string library = preload;
+  ::unsetenv("LD_PRELOAD");
+  return library;
+}();
+
+std::string leakCheckPreload() {
+  return kLeakCheckPreload;
+}
+
+fs::path sharedTestData() {
+  return fs::path(S4D_TESTDATA_DIR);
+}
 
 TempDir::TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};

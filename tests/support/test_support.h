@@ -33,5 +33,8 @@ CommandResult runCommand(const std::string& command);
 // temporary file, so it may contain any quotes.
 CommandResult runPython(const std::string& script);
 bool pythonWithNumpyAvailable();
+// The LeakSanitizer library this test runs with preloaded (the GUI tests' leak check), or ""
+// when it runs without. Children of the test do not inherit the preload.
+std::string leakCheckPreload();
 
 }  // namespace s4d::test

@@ -6,24 +6,28 @@ function(s4d_qtest name)
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   target_link_libraries(${name} PRIVATE s4d_app s4d_testsupport Qt6::Test)
   if(ARG_GL)
-    add_test(NAME ${name} COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:${name}>)
+    add_test(NAME ${name} COMMAND xvfb-run -a -s "-screen 0 1280x1024x24"
+             ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;${ARG_ENV}" LABELS "gui;gl" TIMEOUT 300)
   else()
-    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen ${ARG_ENV} $<TARGET_FILE:${name}>)
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY QT_QPA_PLATFORM=offscreen ${ARG_ENV}
+             ${S4D_GUI_TEST_ENV} $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES LABELS "gui" TIMEOUT 300)
   endif()
 endfunction()
 
 s4d_qtest(test_playback_timeline)
 s4d_qtest(test_viewport_gl GL)
-add_test(NAME test_viewport_gl_dpr2 COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewport_gl>)
+add_test(NAME test_viewport_gl_dpr2 COMMAND xvfb-run -a -s "-screen 0 1280x1024x24"
+         ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_viewport_gl>)
 set_tests_properties(test_viewport_gl_dpr2 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=2" LABELS "gui;gl" TIMEOUT 300)
 s4d_qtest(test_job_runner)
 # The offscreen backend needs an X display for VTK, but Qt's offscreen platform.
 add_executable(test_viewport_offscreen test_viewport_offscreen.cpp)
 set_target_properties(test_viewport_offscreen PROPERTIES AUTOMOC ON)
 target_link_libraries(test_viewport_offscreen PRIVATE s4d_app s4d_testsupport Qt6::Test)
-add_test(NAME test_viewport_offscreen COMMAND xvfb-run -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_viewport_offscreen>)
+add_test(NAME test_viewport_offscreen COMMAND xvfb-run -a -s "-screen 0 1280x1024x24"
+         ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_viewport_offscreen>)
 set_tests_properties(test_viewport_offscreen PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS "gui;gl" TIMEOUT 300)
 s4d_qtest(test_scene_layers_gl GL)
 s4d_qtest(test_scene_layers_playhead)
