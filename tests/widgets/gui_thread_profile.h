@@ -57,8 +57,8 @@ class ProfilingApplication : public QApplication {
   bool notify(QObject* receiver, QEvent* event) override {
     if (!profiling_ || QThread::currentThread() != thread())
       return QApplication::notify(receiver, event);
-    const std::string key = std::string(receiver->metaObject()->className()) + ":" +
-                            eventName(event->type());
+    const std::string key =
+        std::string(receiver->metaObject()->className()) + ":" + eventName(event->type());
     stack_.push_back(0.0);
     const double t0 = threadCpuMs();
     const bool result = QApplication::notify(receiver, event);

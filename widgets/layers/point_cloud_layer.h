@@ -54,7 +54,8 @@ class PointCloudLayer {
   // VTK arrays viewing the buffers below (SetArray, never freed by VTK); the buffers only
   // grow, so a frame of the usual size costs a copy of its points and colours, no allocation.
   vtkSmartPointer<vtkFloatArray> xyz_;
-  vtkSmartPointer<vtkTypeInt64Array> offsets_, connectivity_;  // the cell array uses them as they are
+  // The cell array uses these as they are (64-bit arrays are not copied).
+  vtkSmartPointer<vtkTypeInt64Array> offsets_, connectivity_;
   vtkSmartPointer<vtkUnsignedCharArray> colours_;
   std::vector<float> xyzBuffer_;
   std::vector<vtkTypeInt64> iota_;  // 0, 1, 2, ...: the vertex cells' offsets and connectivity
