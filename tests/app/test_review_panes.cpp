@@ -351,7 +351,9 @@ class ReviewPanesTest : public QObject {
     scrub.stop();
     beat.stop();
     qInfo("scrubbed %d times in 4 s; longest event-loop stall %.1f ms", moves, longest / 1e6);
-    QVERIFY(moves > 50);
+    // Only that the scrub ran: how many of the ~250 moves get through depends on the
+    // machine's load (timings are never assertions here; test_frame_step_gl reports them).
+    QVERIFY(moves > 5);
   }
 };
 
