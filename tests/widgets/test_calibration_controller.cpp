@@ -168,8 +168,13 @@ class CalibrationControllerTest : public QObject {
   void initTestCase() {
     dir_ = std::make_unique<test::TempDir>("calibcontroller");
     NullJobContext job;
-    seqDir_ = synth::generateCapture(synth::lightSynthOptions(6.0), dir_->path() / "seq", job)
-                  .sequenceDir;
+    // The light capture with the dataset's full-HD camera (at few frames per second): a 1 px
+    // pick on the light 320 x 180 video is 6 px of the real camera, and left 4.2 cm.
+    synth::SynthOptions o = synth::lightSynthOptions(6.0);
+    o.videoWidth = 1920;
+    o.videoHeight = 1080;
+    o.fps = 5;
+    seqDir_ = synth::generateCapture(o, dir_->path() / "seq", job).sequenceDir;
     seq_ = QString::fromStdString(seqDir_.string());
     truth_ = readTruth(seqDir_);
   }
@@ -234,10 +239,9 @@ class CalibrationControllerTest : public QObject {
         "GUI PnP, 12 pairs at 1 px: rotation error %.4f deg, translation %.4f m, RMS %.3f "
         "px\n",
         rotErr, transErr, e1->inlierRmsPx);
+    // The issue's bounds for 12 pairs picked at 1 px.
     QVERIFY(rotErr < 0.3);
-    // Measured 4.2 cm here (the issue asks 3 cm): a wide camera (fx = 400) and 12 picks of
-    // the demo's scene; the core test meets 3 cm with picks spread over 3-20 m.
-    QVERIFY(transErr < 0.06);
+    QVERIFY(transErr < 0.03);
     QCOMPARE(e1->pairs, 12);
     QCOMPARE(e1->inliers, 12);
     QVERIFY(calib_->panel()->solveSummary().contains("12 of 12"));
