@@ -2,12 +2,16 @@
 # The README test command. Stages, each with a banner; the script fails as soon as one fails:
 #   1. setup      Debian packages (scripts/setup.sh)
 #   2. build      the Release tree in build/ (scripts/build.sh)
-#   3. tests      ctest in build/
-#   4. sanitize   AddressSanitizer + UBSan (-O1 -g) in build-asan/: the tests of every parser,
-#                 of the project store and the SIGKILL test. The whole suite under ASan does not
-#                 fit the 40-minute budget of this command on 2 cores: S4D_ASAN_ALL=1 runs it.
-#   5. fuzz       every libFuzzer target for S4D_FUZZ_SECONDS (default 5) each; longer runs on demand: scripts/fuzz.sh 300
-# S4D_SKIP_STAGES="sanitize fuzz" skips stages (for a quick local run; CI runs them all).
+#   3. tests      ctest in build/ (every test; the GUI tests with the LeakSanitizer preload)
+#   4. fuzz       every libFuzzer target (ASan + UBSan) for S4D_FUZZ_SECONDS (default 5) each;
+#                 longer runs on demand: scripts/fuzz.sh 300
+# One more stage runs as CI's separate step after this command (.ci/run), so that this command
+# stays within its 40-minute budget on 2 cores:
+#      sanitize   AddressSanitizer + UBSan (-O1 -g) in build-asan/: the tests of every parser,
+#                 of the project store and the SIGKILL test; S4D_ASAN_ALL=1 runs the whole core
+#                 suite there instead. Run it here with S4D_STAGES="sanitize".
+# S4D_STAGES="build tests" picks the stages (default "setup build tests fuzz");
+# S4D_SKIP_STAGES="fuzz" skips some (for a quick local run).
 # Benchmarks are not run here: see scripts/bench.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -69,5 +73,5 @@ run_stage() {
   echo "=== test: stage '$name' passed in $(( $(date +%s) - t0 )) s ($(( $(date +%s) - start )) s total)"
 }
 
-for stage in setup build tests sanitize fuzz; do run_stage "$stage"; done
+for stage in ${S4D_STAGES:-setup build tests fuzz}; do run_stage "$stage"; done
 echo "test: all stages passed in $(( $(date +%s) - start )) s (setup and builds included)"
