@@ -96,6 +96,22 @@ class FrameStepGlTest : public QObject {
   QString seq_;
   CountingOutputWindow* vtkErrors_ = nullptr;
 
+  // The main window at 1600 x 1000 on the test sequence, with the boxes, LiDAR and mesh
+  // overlays on, once its layers and the review panes' extras are loaded.
+  void openWindow(app::MainWindow& w, const char* projectName) {
+    w.setProjectFileOverride(QString::fromStdString((dir_->path() / projectName).string()));
+    w.resize(1600, 1000);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
+    QSignalSpy loaded(w.sequenceView()->sceneLayers(), &app::SceneLayersController::dataLoaded);
+    w.openSequence(seq_);
+    QVERIFY(extras.count() > 0 || extras.wait(120000));
+    QVERIFY(loaded.count() > 0 || loaded.wait(120000));
+    for (const char* id : {"overlay.boxes", "overlay.lidar", "overlay.mesh"})
+      w.actions()->action(id)->setChecked(true);
+  }
+
  private slots:
   void initTestCase() {
     vtkErrors_ = installVtkErrorGuard();
@@ -112,18 +128,9 @@ class FrameStepGlTest : public QObject {
 
   void everyPaneShowsTheSteppedFrame() {
     app::MainWindow w;
-    w.setProjectFileOverride(QString::fromStdString((dir_->path() / "step.s4dproj").string()));
-    w.resize(1600, 1000);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    openWindow(w, "step.s4dproj");
+    if (QTest::currentTestFailed()) return;
     app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
-    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
-    QSignalSpy loaded(layers, &app::SceneLayersController::dataLoaded);
-    w.openSequence(seq_);
-    QVERIFY(extras.count() > 0 || extras.wait(120000));
-    QVERIFY(loaded.count() > 0 || loaded.wait(120000));
-    for (const char* id : {"overlay.boxes", "overlay.lidar", "overlay.mesh"})
-      w.actions()->action(id)->setChecked(true);
     const Sequence* seq = w.sequenceView()->sequence();
     const int frames = static_cast<int>(seq->lidarFrameCount());
     QVERIFY(frames > 40);
@@ -223,18 +230,9 @@ class FrameStepGlTest : public QObject {
   // event-loop stall; then every pane must catch up with where the scrub stopped.
   void scrubbingKeepsTheEventLoopResponsive() {
     app::MainWindow w;
-    w.setProjectFileOverride(QString::fromStdString((dir_->path() / "scrub.s4dproj").string()));
-    w.resize(1600, 1000);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    openWindow(w, "scrub.s4dproj");
+    if (QTest::currentTestFailed()) return;
     app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
-    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
-    QSignalSpy loaded(layers, &app::SceneLayersController::dataLoaded);
-    w.openSequence(seq_);
-    QVERIFY(extras.count() > 0 || extras.wait(120000));
-    QVERIFY(loaded.count() > 0 || loaded.wait(120000));
-    for (const char* id : {"overlay.boxes", "overlay.lidar", "overlay.mesh"})
-      w.actions()->action(id)->setChecked(true);
     const std::vector<double>& times = w.playback()->frameTimes();
     QVERIFY(times.size() > 20);
     const double begin = times.front(), end = times.back();
