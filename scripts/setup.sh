@@ -10,7 +10,7 @@ PACKAGES=(
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev libgl-dev
   libvtk9-dev libpcl-dev libopencv-dev libeigen3-dev libceres-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
-  libsqlite3-dev zlib1g-dev nlohmann-json3-dev
+  libsqlite3-dev zlib1g-dev nlohmann-json3-dev libyaml-cpp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth x11-apps imagemagick libgl1-mesa-dri mesa-utils xdotool liblsan0
