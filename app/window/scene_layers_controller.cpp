@@ -19,6 +19,7 @@
 #include "widgets/layers/scene_mesh_layer.h"
 #include "widgets/layers/trajectory_layer.h"
 #include "widgets/panels/layer_panel.h"
+#include "widgets/viewport/interaction_detail.h"
 #include "widgets/viewport/viewport_picker.h"
 #include "widgets/viewport/viewport_widget.h"
 
@@ -64,6 +65,9 @@ SceneLayersController::SceneLayersController(ui::ViewportWidget* viewport, ui::L
         SceneLayerIds::fittedBody, SceneLayerIds::truthBody, SceneLayerIds::sensorTrajectory,
         SceneLayerIds::performerTrajectory, SceneLayerIds::frustum, SceneLayerIds::sceneMesh})
     visible_[id] = true;
+  detail_ = std::make_unique<ui::InteractionDetail>(viewport_);
+  detail_->addLayer(lidar_);
+  detail_->addLayer(scene_->cloudLayer());
   picker_ = new ui::ViewportPicker(viewport_);
   picker_->addTarget(scene_->actor(), tr("scene map"));
   picker_->addTarget(lidar_->actor(), tr("LiDAR frame"));
@@ -247,6 +251,7 @@ void SceneLayersController::onDataLoaded(std::shared_ptr<const SceneLayerData> d
 }
 
 void SceneLayersController::setFrame(int lidarFrame) {
+  if (lidarFrame != frame_) detail_->moved();
   frame_ = lidarFrame;
   applyFrame();
 }

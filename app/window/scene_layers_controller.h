@@ -38,6 +38,7 @@ class HumanPointsLayer;
 class CameraFrustumLayer;
 class ViewportPicker;
 class LatestRequestWorker;
+class InteractionDetail;
 }  // namespace s4d::ui
 
 namespace s4d::app {
@@ -105,6 +106,8 @@ class SceneLayersController : public QObject {
   ui::TrajectoryLayer* performerTrajectory() const { return performerTraj_.get(); }
   ui::CameraFrustumLayer* frustum() const { return frustum_.get(); }
   ui::ViewportPicker* picker() const;
+  // Bounds the points drawn while the playhead or camera moves (the LiDAR frame and the map).
+  ui::InteractionDetail* interactionDetail() const { return detail_.get(); }
   // Blocks until loading and skinning are idle (tests only), then delivers their results.
   void waitForIdle();
   // The bodies of the current frame were asked of the worker and have not been shown yet.
@@ -138,6 +141,7 @@ class SceneLayersController : public QObject {
   std::unique_ptr<ui::CameraFrustumLayer> frustum_;
   QPointer<ui::ViewportPicker> picker_;  // a child of the viewport
   std::unique_ptr<ui::LatestRequestWorker> loadWorker_, bodyWorker_;
+  std::unique_ptr<ui::InteractionDetail> detail_;  // after the layers: goes first
   std::shared_ptr<CancellableJobContext> loadJob_;
   std::shared_ptr<const Sequence> sequence_;
   std::shared_ptr<const SceneLayerData> data_;

@@ -5,6 +5,7 @@
 
 #include "core/overlay/overlay_sources.h"
 #include "app/window/scene_layers_controller.h"
+#include "app/window/video_follow.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/common/latest_request_worker.h"
@@ -22,7 +23,7 @@ namespace {
 
 // A step draws the 3D view once its cloud and bodies are in, or this long after the step if
 // one is late (scrubbing still shows frames): not once per piece as each arrives.
-constexpr int kStepRenderDeadlineMs = 40;
+constexpr int kStepRenderDeadlineMs = 100;
 
 }  // namespace
 
@@ -174,7 +175,9 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
 }
 
 void SequenceViewController::onVideoFrame(int frame, QImage image, QString error) {
-  if (!video_ || frame != wantedVideoFrame_) return;  // stale: the playhead moved on
+  if (!video_ ||
+      !showDecodedVideoFrame(frame, wantedVideoFrame_, panes_.video->frameIndex(), !error.isEmpty()))
+    return;
   if (!error.isEmpty()) {
     panes_.video->setMessage(error);
     return;

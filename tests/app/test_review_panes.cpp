@@ -19,6 +19,7 @@
 #include "app/window/review_panes_controller.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
+#include "app/window/video_follow.h"
 #include "core/labels/dataset_params.h"
 #include "core/project/annotation_commands.h"
 #include "core/project/macro_command.h"
@@ -318,6 +319,18 @@ class ReviewPanesTest : public QObject {
     QVERIFY((layers->frustumLidarToCamera() - datasetL2C).norm() < 1e-12);
   }
 
+  // While scrubbing, a decoded frame the playhead has left is still shown (the video follows
+  // the scrub), unless the playhead's own frame is already up; errors only for that frame.
+  void decodedFramesFollowTheScrub() {
+    QVERIFY(app::showDecodedVideoFrame(12, 12, 3, false));   // the wanted frame
+    QVERIFY(app::showDecodedVideoFrame(12, 12, 12, false));  // again (e.g. re-requested)
+    QVERIFY(app::showDecodedVideoFrame(12, 12, 3, true));    // its error is shown
+    QVERIFY(app::showDecodedVideoFrame(8, 12, 3, false));    // stale, but newer than shown
+    QVERIFY(app::showDecodedVideoFrame(8, 12, -1, false));   // stale, nothing shown yet
+    QVERIFY(!app::showDecodedVideoFrame(8, 12, 12, false));  // the exact frame stays
+    QVERIFY(!app::showDecodedVideoFrame(8, 12, 3, true));    // a stale error: skipped
+  }
+
   void scrubbingStallMeasurement() {
     openFresh("stall.s4dproj");
     w_->actions()->action("overlay.lidar")->setChecked(true);
@@ -344,13 +357,21 @@ class ReviewPanesTest : public QObject {
       QTest::mouseClick(tl, Qt::LeftButton, {}, QPoint(int(x(rng)), 25));
       ++moves;
     });
+    QSignalSpy videoShown(w_->sequenceView(), &app::SequenceViewController::videoFrameShown);
     last = clock.nsecsElapsed();
     beat.start(2);
     scrub.start(16);
     QTest::qWait(4000);
     scrub.stop();
     beat.stop();
-    qInfo("scrubbed %d times in 4 s; longest event-loop stall %.1f ms", moves, longest / 1e6);
+    qInfo("scrubbed %d times in 4 s; longest event-loop stall %.1f ms; %d video frames shown",
+          moves, longest / 1e6, static_cast<int>(videoShown.count()));
+    // At rest the pane shows exactly the playhead's frame, with its overlay.
+    app::SequenceViewController* view = w_->sequenceView();
+    QTRY_COMPARE_WITH_TIMEOUT(w_->videoPane()->frameIndex(), view->videoFrameForCurrentTime(),
+                              20000);
+    QTRY_VERIFY_WITH_TIMEOUT(w_->videoPane()->overlayShown(), 20000);
+    QCOMPARE(w_->videoPane()->overlay()->videoFrame, view->videoFrameForCurrentTime());
     // Only that the scrub ran: how many of the ~250 moves get through depends on the
     // machine's load (timings are never assertions here; test_frame_step_gl reports them).
     QVERIFY(moves > 5);

@@ -9,6 +9,10 @@
 // S4D_MEASURE_SEQUENCE=DIR measures another sequence (e.g. a 1080p, 130k-point one).
 #include <time.h>
 
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkNew.h>
+#include <vtkRenderWindow.h>
 #include <QAction>
 #include <QApplication>
 #include <QElapsedTimer>
@@ -33,10 +37,13 @@
 #include "widgets/layers/body_mesh_layer.h"
 #include "widgets/layers/camera_frustum_layer.h"
 #include "widgets/layers/human_points_layer.h"
+#include "widgets/layers/point_cloud_layer.h"
+#include "widgets/layers/scene_map_layer.h"
 #include "widgets/panels/plot_panel.h"
 #include "widgets/timeline/playback_controller.h"
 #include "widgets/timeline/timeline_widget.h"
 #include "widgets/video/video_pane.h"
+#include "widgets/viewport/interaction_detail.h"
 #include "widgets/viewport/viewport_widget.h"
 #include "widgets/viewport/vtk_gl_widget.h"
 
@@ -87,6 +94,30 @@ struct Stats {
     return v[v.size() / 2];
   }
 };
+
+// Points the 3D view draws now (the LiDAR frame and the scene map), and in all.
+std::size_t drawnPoints(app::MainWindow& w) {
+  app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
+  return w.sequenceView()->lidarLayer()->drawnCount() +
+         layers->sceneMap()->cloudLayer()->drawnCount();
+}
+std::size_t allPoints(app::MainWindow& w) {
+  app::SceneLayersController* layers = w.sequenceView()->sceneLayers();
+  return w.sequenceView()->lidarLayer()->pointCount() + layers->sceneMap()->pointCount();
+}
+
+// One real draw of the 3D view (render requested, shown on screen): wall and GUI-thread CPU.
+void timeOneDraw(ui::ViewportWidget* viewport, Stats& wall, Stats& cpu) {
+  QSignalSpy drawn(viewport, &ui::ViewportWidget::rendered);
+  QElapsedTimer clock;
+  const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID);
+  clock.start();
+  viewport->requestRender();
+  if (drawn.wait(20000)) {
+    wall.values.push_back(clock.nsecsElapsed() * 1e-6);
+    cpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
+  }
+}
 
 }  // namespace
 
@@ -151,6 +182,24 @@ class FrameStepGlTest : public QObject {
     w.playback()->setCurrentFrame(10);
     QTRY_VERIFY_WITH_TIMEOUT(settled(10, view->videoFrameForCurrentTime()), 30000);
     w.viewport()->grabImage();
+    // While stepping the view draws the interaction level: a measured sequence keeps the
+    // default budget; the light one is thinned to half its points so the limit is exercised.
+    ui::InteractionDetail* detail = layers->interactionDetail();
+    QVERIFY(detail);
+    if (qEnvironmentVariableIsEmpty("S4D_MEASURE_SEQUENCE")) {
+      ui::InteractionDetailOptions o = detail->options();
+      o.pointBudget = allPoints(w) / 2;
+      detail->setOptions(o);
+    }
+    const std::size_t budget = detail->options().pointBudget;
+    // rendered() fires on every composite of the window; VTK's EndEvent once per 3D draw.
+    long vtkDraws = 0, drawsInSteps = 0;
+    vtkNew<vtkCallbackCommand> countDraws;
+    countDraws->SetClientData(&vtkDraws);
+    countDraws->SetCallback(
+        [](vtkObject*, unsigned long, void* count, void*) { ++*static_cast<long*>(count); });
+    const unsigned long drawObserver =
+        w.viewport()->renderWindow()->AddObserver(vtkCommand::EndEvent, countDraws);
 
     Stats wall, guiCpu, processCpu, gl;
     const int steps = std::min(40, frames - 12);
@@ -161,6 +210,7 @@ class FrameStepGlTest : public QObject {
       const int frame = 10 + i;
       QElapsedTimer clock;
       const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID), proc0 = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
+      const long draws0 = vtkDraws;
       clock.start();
       next->trigger();
       directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
@@ -186,6 +236,13 @@ class FrameStepGlTest : public QObject {
       }
       wall.values.push_back(clock.nsecsElapsed() * 1e-6);
       guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
+      drawsInSteps += vtkDraws - draws0;
+      // Stepping is moving: the frame and the map together draw within the budget.
+      if (detail->moving())
+        QVERIFY2(drawnPoints(w) <= budget,
+                 qPrintable(QString("%1 points drawn while stepping, budget %2")
+                                .arg(drawnPoints(w))
+                                .arg(budget)));
       processCpu.values.push_back(cpuMs(CLOCK_PROCESS_CPUTIME_ID) - proc0);
       QVERIFY2(settled(frame, video),
                qPrintable(QString("frame %1: lidar %2 body %3 points %4 frustum %5 overlay %6/%7 "
@@ -210,6 +267,24 @@ class FrameStepGlTest : public QObject {
     }
     profilingApp()->stopProfile();
     printProfile("frame step", steps, directMs);
+    w.viewport()->renderWindow()->RemoveObserver(drawObserver);
+    // The interaction level against the full detail, each drawn for real a few times.
+    Stats fullWall, fullCpu, coarseWall, coarseCpu;
+    const std::size_t coarsePoints = drawnPoints(w);
+    for (int k = 0; k < 6; ++k) {
+      detail->moved();
+      timeOneDraw(w.viewport(), coarseWall, coarseCpu);
+    }
+    detail->rest();
+    QVERIFY(!detail->moving());
+    QCOMPARE(drawnPoints(w), allPoints(w));  // at rest: every point again
+    for (int k = 0; k < 6; ++k) timeOneDraw(w.viewport(), fullWall, fullCpu);
+    qInfo(
+        "3D draw (requested until shown): interaction level %zu points median %.1f ms wall, "
+        "%.1f ms GUI CPU; full detail %zu points median %.1f ms wall, %.1f ms GUI CPU; %.2f "
+        "3D draws per step",
+        coarsePoints, coarseWall.median(), coarseCpu.median(), allPoints(w), fullWall.median(),
+        fullCpu.median(), static_cast<double>(drawsInSteps) / steps);
     qInfo(
         "frame step over %d steps (%zu-point frames, %s video): every pane updated after "
         "median %.1f ms, mean %.1f ms, max %.1f ms wall; GUI thread CPU mean %.1f ms max %.1f "
@@ -281,6 +356,9 @@ class FrameStepGlTest : public QObject {
                                  w.reviewPanes()->overlayLidarFrame() == frame &&
                                  (w.videoPane()->frameIndex() == view->videoFrameForCurrentTime()),
                              30000);
+    // At rest the 3D view goes back to full detail by itself.
+    QTRY_VERIFY_WITH_TIMEOUT(!layers->interactionDetail()->moving(), 5000);
+    QCOMPARE(drawnPoints(w), allPoints(w));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 };

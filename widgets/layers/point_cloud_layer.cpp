@@ -41,7 +41,8 @@ PointCloudLayer::PointCloudLayer(vtkRenderer* renderer, QString name)
       xyz_(vtkSmartPointer<vtkFloatArray>::New()),
       offsets_(vtkSmartPointer<vtkTypeInt64Array>::New()),
       connectivity_(vtkSmartPointer<vtkTypeInt64Array>::New()),
-      colours_(vtkSmartPointer<vtkUnsignedCharArray>::New()) {
+      colours_(vtkSmartPointer<vtkUnsignedCharArray>::New()),
+      stridedConnectivity_(vtkSmartPointer<vtkTypeInt64Array>::New()) {
   xyz_->SetNumberOfComponents(3);
   vtkNew<vtkPoints> points;
   points->SetData(xyz_);
@@ -70,19 +71,41 @@ void PointCloudLayer::setCloud(const PointCloud& cloud, int tag) {
   std::copy_n(reinterpret_cast<const float*>(cloud.xyz.data()), 3 * count_, xyzBuffer_.data());
   xyz_->SetArray(xyzBuffer_.data(), 3 * n, 1);  // 1: VTK must not free the buffer
   data_->GetPoints()->Modified();
-  // One vertex cell per point: offsets 0..n and connectivity 0..n-1 are the same identity
-  // range, so both view one buffer that is filled once and only grows.
-  if (static_cast<vtkIdType>(iota_.size()) < n + 1) {
-    const std::size_t old = iota_.size();
-    iota_.resize(count_ + 1 + count_ / 8);  // headroom: frames vary by a few points
-    for (std::size_t i = old; i < iota_.size(); ++i) iota_[i] = static_cast<vtkTypeInt64>(i);
-  }
-  offsets_->SetArray(iota_.data(), n + 1, 1);
-  connectivity_->SetArray(iota_.data(), n, 1);
-  data_->GetVerts()->SetData(offsets_, connectivity_);
+  updateCells();
   intensity_.assign(cloud.intensity.begin(), cloud.intensity.end());
   ring_.assign(cloud.ring.begin(), cloud.ring.end());
   recolour();
+}
+
+void PointCloudLayer::setDrawLimit(std::size_t maxPoints) {
+  if (maxPoints == drawLimit_) return;
+  drawLimit_ = maxPoints;
+  updateCells();
+  data_->Modified();
+}
+
+void PointCloudLayer::updateCells() {
+  // One vertex cell per drawn point. Drawing all: offsets 0..n and connectivity 0..n-1 are
+  // the same identity range, so both view one buffer that is filled once and only grows.
+  const std::size_t stride =
+      drawLimit_ > 0 && count_ > drawLimit_ ? (count_ + drawLimit_ - 1) / drawLimit_ : 1;
+  drawn_ = (count_ + stride - 1) / stride;
+  if (iota_.size() < drawn_ + 1) {
+    const std::size_t old = iota_.size();
+    iota_.resize(drawn_ + 1 + drawn_ / 8);  // headroom: frames vary by a few points
+    for (std::size_t i = old; i < iota_.size(); ++i) iota_[i] = static_cast<vtkTypeInt64>(i);
+  }
+  const auto m = static_cast<vtkIdType>(drawn_);
+  offsets_->SetArray(iota_.data(), m + 1, 1);  // 1: VTK must not free the buffer
+  if (stride == 1) {
+    connectivity_->SetArray(iota_.data(), m, 1);
+    data_->GetVerts()->SetData(offsets_, connectivity_);
+    return;
+  }
+  stridedIds_.resize(drawn_);
+  for (std::size_t i = 0; i < drawn_; ++i) stridedIds_[i] = static_cast<vtkTypeInt64>(i * stride);
+  stridedConnectivity_->SetArray(stridedIds_.data(), m, 1);
+  data_->GetVerts()->SetData(offsets_, stridedConnectivity_);
 }
 
 void PointCloudLayer::clear() {

@@ -36,6 +36,12 @@ class PointCloudLayer {
   void setSolidColour(const QColor& colour);
   void setPointSize(float pixels);
   void setVisible(bool visible);
+  // Draws at most `maxPoints` of the cloud (an even stride through it; 0: all of them), kept
+  // across setCloud: while the playhead or camera moves the view draws a bounded number of
+  // points. Only the vertex cells change: the points and colours stay uploaded.
+  void setDrawLimit(std::size_t maxPoints);
+  std::size_t drawLimit() const { return drawLimit_; }
+  std::size_t drawnCount() const { return drawn_; }  // points drawn now
 
   bool visible() const;
   int tag() const { return tag_; }
@@ -45,6 +51,7 @@ class PointCloudLayer {
 
  private:
   void recolour();
+  void updateCells();
 
   vtkSmartPointer<vtkRenderer> renderer_;  // held: the layer may outlive the viewport widget
   QString name_;
@@ -59,6 +66,8 @@ class PointCloudLayer {
   vtkSmartPointer<vtkUnsignedCharArray> colours_;
   std::vector<float> xyzBuffer_;
   std::vector<vtkTypeInt64> iota_;  // 0, 1, 2, ...: the vertex cells' offsets and connectivity
+  std::vector<vtkTypeInt64> stridedIds_;  // the drawn points' ids under a draw limit
+  vtkSmartPointer<vtkTypeInt64Array> stridedConnectivity_;
   std::vector<unsigned char> colourBuffer_;
   std::vector<float> zSample_;  // scratch for the height percentiles
   std::vector<float> intensity_;
@@ -66,6 +75,7 @@ class PointCloudLayer {
   ColourBy mode_ = ColourBy::Height;
   QColor solid_ = QColor(230, 230, 230);
   std::size_t count_ = 0;
+  std::size_t drawLimit_ = 0, drawn_ = 0;
   int tag_ = -1;
 };
 

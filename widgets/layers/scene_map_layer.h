@@ -45,6 +45,7 @@ class SceneMapLayer {
   void setColourBy(PointCloudLayer::ColourBy mode) { cloud_.setColourBy(mode); }
   void setSolidColour(const QColor& colour) { cloud_.setSolidColour(colour); }
   vtkActor* actor() const { return cloud_.actor(); }
+  PointCloudLayer* cloudLayer() { return &cloud_; }  // e.g. to bound what is drawn
 
  private:
   void upload();

@@ -1,0 +1,117 @@
+#include "widgets/viewport/interaction_detail.h"
+
+#include <vtkCommand.h>
+#include <vtkInteractorObserver.h>
+#include <vtkRenderWindowInteractor.h>
+#include <QTimer>
+#include <algorithm>
+
+#include "widgets/layers/point_cloud_layer.h"
+#include "widgets/viewport/viewport_widget.h"
+
+namespace s4d::ui {
+
+std::vector<std::size_t> interactionLimits(const std::vector<std::size_t>& pointCounts,
+                                           std::size_t budget) {
+  std::size_t total = 0;
+  for (std::size_t n : pointCounts) total += n;
+  std::vector<std::size_t> limits(pointCounts.size(), 0);
+  if (total <= budget) return limits;
+  for (std::size_t i = 0; i < pointCounts.size(); ++i) {
+    if (pointCounts[i] == 0) continue;
+    // Rounded down so the shares never add up to more than the budget; at least one point.
+    const auto share =
+        static_cast<std::size_t>(static_cast<double>(budget) * static_cast<double>(pointCounts[i]) /
+                                 static_cast<double>(total));
+    limits[i] = std::max<std::size_t>(1, share);
+  }
+  return limits;
+}
+
+InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetailOptions options)
+    : viewport_(viewport), options_(options), restTimer_(new QTimer(this)) {
+  restTimer_->setSingleShot(true);
+  connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::rest);
+  watchCamera();
+}
+
+InteractionDetail::~InteractionDetail() {
+  vtkRenderWindowInteractor* rwi = viewport_ ? viewport_->interactor() : nullptr;
+  if (vtkInteractorObserver* style = rwi ? rwi->GetInteractorStyle() : nullptr) {
+    if (startObserver_) style->RemoveObserver(startObserver_);
+    if (endObserver_) style->RemoveObserver(endObserver_);
+  }
+}
+
+void InteractionDetail::watchCamera() {
+  // Orbit, pan and zoom drags are moves too: the trackball style brackets them with
+  // Start/EndInteractionEvent.
+  vtkRenderWindowInteractor* rwi = viewport_->interactor();
+  vtkInteractorObserver* style = rwi ? rwi->GetInteractorStyle() : nullptr;
+  if (!style) return;
+  startObserver_ = style->AddObserver(vtkCommand::StartInteractionEvent, this,
+                                      &InteractionDetail::onCameraDragStart);
+  endObserver_ = style->AddObserver(vtkCommand::EndInteractionEvent, this,
+                                    &InteractionDetail::onCameraDragEnd);
+}
+
+void InteractionDetail::onCameraDragStart(vtkObject*, unsigned long, void*) {
+  cameraDragging_ = true;
+  moved();
+}
+
+void InteractionDetail::onCameraDragEnd(vtkObject*, unsigned long, void*) {
+  cameraDragging_ = false;
+  moved();
+}
+
+void InteractionDetail::addLayer(PointCloudLayer* layer) {
+  if (std::find(layers_.begin(), layers_.end(), layer) == layers_.end()) layers_.push_back(layer);
+  if (moving_) applyLimits();
+}
+
+void InteractionDetail::removeLayer(PointCloudLayer* layer) {
+  layers_.erase(std::remove(layers_.begin(), layers_.end(), layer), layers_.end());
+  layer->setDrawLimit(0);
+  if (moving_) applyLimits();
+}
+
+void InteractionDetail::setOptions(const InteractionDetailOptions& options) {
+  options_ = options;
+  if (moving_) applyLimits();
+}
+
+void InteractionDetail::moved() {
+  moving_ = true;
+  applyLimits();
+  if (cameraDragging_)
+    restTimer_->stop();  // still dragging: the release starts the wait
+  else
+    restTimer_->start(options_.restMs);
+}
+
+void InteractionDetail::rest() {
+  restTimer_->stop();
+  if (!moving_) return;
+  moving_ = false;
+  cameraDragging_ = false;
+  bool changed = false;
+  for (PointCloudLayer* layer : layers_) {
+    changed = changed || layer->drawnCount() != layer->pointCount();
+    layer->setDrawLimit(0);
+  }
+  if (changed && viewport_) viewport_->requestRender();
+  emit rested();
+}
+
+void InteractionDetail::applyLimits() {
+  std::vector<std::size_t> counts;
+  counts.reserve(layers_.size());
+  for (const PointCloudLayer* layer : layers_)
+    counts.push_back(layer->visible() ? layer->pointCount() : 0);
+  const std::vector<std::size_t> limits = interactionLimits(counts, options_.pointBudget);
+  // A hidden layer costs nothing to draw: it stays whole.
+  for (std::size_t i = 0; i < layers_.size(); ++i) layers_[i]->setDrawLimit(limits[i]);
+}
+
+}  // namespace s4d::ui

@@ -1,0 +1,66 @@
+#pragma once
+// The 3D view's interaction level: while the playhead moves (scrub, play, repeated steps) or
+// the camera is dragged, the point layers together draw at most a budget of points (an even
+// stride through each), so one software-GL draw costs a bounded time; once nothing has moved
+// for `restMs` the full detail is drawn once.
+
+#include <QObject>
+#include <QPointer>
+#include <cstddef>
+#include <vector>
+
+class QTimer;
+class vtkObject;
+
+namespace s4d::ui {
+
+class PointCloudLayer;
+class ViewportWidget;
+
+struct InteractionDetailOptions {
+  std::size_t pointBudget = 150'000;  // points drawn in all while moving
+  int restMs = 150;                   // still this long: back to full detail
+};
+
+// Each layer's share of `budget`, in proportion to its point count (0: draw all, when all
+// layers together fit). Layers with no points get 0.
+std::vector<std::size_t> interactionLimits(const std::vector<std::size_t>& pointCounts,
+                                           std::size_t budget);
+
+class InteractionDetail : public QObject {
+  Q_OBJECT
+ public:
+  // Not a child of the viewport: the owner deletes it before its layers go.
+  explicit InteractionDetail(ViewportWidget* viewport, InteractionDetailOptions options = {});
+  ~InteractionDetail() override;
+
+  // A layer thinned while moving (it must outlive this object or be removed first).
+  void addLayer(PointCloudLayer* layer);
+  void removeLayer(PointCloudLayer* layer);
+  void setOptions(const InteractionDetailOptions& options);
+  const InteractionDetailOptions& options() const { return options_; }
+
+  // Something moved: draw the interaction level until `restMs` pass without a move.
+  void moved();
+  // Back to full detail now (and request a render if that changed what is drawn).
+  void rest();
+  bool moving() const { return moving_; }
+
+ signals:
+  void rested();  // full detail is requested again after a move
+
+ private:
+  void applyLimits();
+  void watchCamera();
+  void onCameraDragStart(vtkObject*, unsigned long, void*);
+  void onCameraDragEnd(vtkObject*, unsigned long, void*);
+
+  QPointer<ViewportWidget> viewport_;
+  InteractionDetailOptions options_;
+  std::vector<PointCloudLayer*> layers_;
+  QTimer* restTimer_ = nullptr;
+  unsigned long startObserver_ = 0, endObserver_ = 0;
+  bool moving_ = false, cameraDragging_ = false;
+};
+
+}  // namespace s4d::ui
