@@ -27,7 +27,7 @@ s4d_core_module(mocap DEPENDS s4d_body s4d_formats s4d_npz)  # BVH skeleton moti
 s4d_core_module(detect DEPENDS s4d_model s4d_video s4d_track s4d_formats opencv_core opencv_imgproc opencv_objdetect)  # people detection in video
 s4d_core_module(mapping DEPENDS s4d_model s4d_pointcloud s4d_points s4d_formats s4d_sequence s4d_project pcl_common pcl_kdtree pcl_search
                 pcl_filters pcl_registration)             # scene map, free-space carving, mesh, registration
-s4d_core_module(fit DEPENDS s4d_body s4d_model s4d_points s4d_eval s4d_sequence s4d_labels Ceres::ceres nlohmann_json::nlohmann_json)  # joint fitting
+s4d_core_module(fit DEPENDS s4d_body s4d_model s4d_points s4d_eval s4d_sequence s4d_labels Ceres::ceres nlohmann_json::nlohmann_json yaml-cpp)  # joint fitting
 s4d_core_module(export DEPENDS s4d_sequence s4d_labels s4d_project s4d_eval s4d_track s4d_video s4d_formats
                 opencv_core opencv_imgproc nlohmann_json::nlohmann_json)  # export of labels, tracks, video, report
 s4d_core_module(commands DEPENDS s4d_sequence s4d_synth s4d_project s4d_sync s4d_calib s4d_track s4d_eval
