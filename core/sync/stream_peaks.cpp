@@ -180,23 +180,38 @@ std::vector<std::optional<Box2d>> performerBoxes(const std::vector<Detection>& d
     byFrame.emplace(d.frame, &d);
     if (hints.empty()) trackScore[d.trackId] += 1;
   }
+  // Per track: the hinted frames it has a box in, and those where its box is the performer's.
+  std::map<int, int> hinted, agreed;
   for (const auto& [frame, box] : hints) {
     auto [a, b] = byFrame.equal_range(frame);
     for (auto it = a; it != b; ++it) {
+      const int id = it->second->trackId;
+      ++hinted[id];
       const double o = iou(it->second->box, box);
-      if (o > 0.5) trackScore[it->second->trackId] += o;
+      if (o > 0.5) {
+        trackScore[id] += o;
+        ++agreed[id];
+      }
     }
   }
-  // Tracks holding at least a tenth of the best track's evidence belong to the performer
-  // (the tracker may switch identities).
+  // With hints, a track is the performer's when most of its hinted frames agree (the tracker
+  // switches identities, so a late, short track is as much the performer's as the longest;
+  // a passer-by crossing the performer agrees in a few of its frames only). Without hints,
+  // the tracks holding at least a tenth of the longest track's boxes.
   double bestScore = 0;
   for (const auto& [id, s] : trackScore) bestScore = std::max(bestScore, s);
+  const auto belongs = [&](int id, double score) {
+    if (bestScore <= 0) return false;
+    if (hints.empty()) return score >= 0.1 * bestScore;
+    const int agree = agreed[id];
+    return agree >= 2 && 2 * agree >= hinted[id];
+  };
   std::vector<std::optional<Box2d>> out(std::max(0, frameCount));
   std::vector<double> chosen(out.size(), -1);
   for (const Detection& d : detections) {
     if (d.frame < 0 || d.frame >= frameCount || d.trackId < 0) continue;
     const auto it = trackScore.find(d.trackId);
-    if (it == trackScore.end() || it->second < 0.1 * bestScore || bestScore <= 0) continue;
+    if (it == trackScore.end() || !belongs(d.trackId, it->second)) continue;
     if (it->second > chosen[d.frame]) {
       chosen[d.frame] = it->second;
       out[d.frame] = d.box;

@@ -153,5 +153,38 @@ TEST(SyncAccuracy, MeasureFiveSeeds) {
   }
 }
 
+// Where the per-jump timing error comes from: the same captures (seeds S4D_FLOOR_SEEDS, default
+// 1,2,3; 128 x 1024 LiDAR, 320 x 180 video) with one noise source switched off at a time.
+//   S4D_MEASURE=1 S4D_SYNC_DEBUG=1 test_sync --gtest_filter='SyncAccuracy.MeasureNoiseFloor'
+TEST(SyncAccuracy, MeasureNoiseFloor) {
+  if (!std::getenv("S4D_MEASURE")) GTEST_SKIP() << "set S4D_MEASURE=1 to measure";
+  const char* cache = std::getenv("S4D_SYNC_CACHE");
+  std::unique_ptr<test::TempDir> temp;
+  if (!cache) temp = std::make_unique<test::TempDir>("syncfloor");
+  const fs::path root = cache ? fs::path(cache) : temp->path();
+  const char* seedList = std::getenv("S4D_FLOOR_SEEDS");
+  std::stringstream ss(seedList ? seedList : "1,2,3");
+  for (std::string item; std::getline(ss, item, ',');) {
+    const std::uint64_t seed = std::stoull(item);
+    for (const std::string variant : {"all", "nodetnoise", "norangenoise"}) {
+      synth::SynthOptions o = synth::lightSynthOptions(20);
+      o.seed = seed;
+      o.lidarBeams = 128;
+      o.lidarColumns = 1024;
+      if (variant == "nodetnoise") o.keypointNoise = o.boxNoise = 0;
+      if (variant == "norangenoise") o.rangeNoise = 0;
+      const fs::path d = root / ("floor" + item + "_" + variant);
+      if (!fs::exists(d / "ground_truth" / "sync.json")) {
+        NullJobContext job;
+        synth::generateCapture(o, d, job);
+      }
+      const SeedErrors e = measureFolder(d);
+      std::printf("seed %s %-14s imu %6.2f ms %7.1f ppm  video %6.2f ms %7.1f ppm (%zu/%zu)\n",
+                  item.c_str(), variant.c_str(), e.imu.offsetMs, e.imu.driftPpm, e.video.offsetMs,
+                  e.video.driftPpm, e.imu.matched, e.video.matched);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace s4d::sync

@@ -148,5 +148,33 @@ TEST(StreamPeaks, LidarLowestPointAndVideoBoxBottom) {
   EXPECT_THROW(lidarJumpCandidates({0.0}, {}), InvalidArgument);
 }
 
+// The tracker switched the performer's identity late (track 2 holds the last 15 of 200 frames,
+// under a tenth of track 1's evidence): both are the performer's. A passer-by (track 3) whose
+// box overlaps the performer's in 5 of its 20 hinted frames is not.
+TEST(StreamPeaks, PerformerBoxesKeepALateShortTrackAfterAnIdentitySwitch) {
+  std::vector<Detection> dets;
+  std::vector<std::pair<int, Box2d>> hints;
+  const auto performer = [](int j) { return Box2d{100.0 + j, 100, 160.0 + j, 300}; };
+  for (int j = 0; j < 200; ++j) {
+    dets.push_back({j, j < 185 ? 1 : 2, performer(j)});
+    if (j % 3 == 0) hints.push_back({j, performer(j)});
+    if (j >= 60 && j < 120) {
+      const double x = performer(j).x1 + 3.0 * (j - 90);  // IoU > 0.5 for j = 84..96
+      dets.push_back({j, 3, Box2d{x, 105, x + 60, 305}});
+    }
+  }
+  const std::vector<std::optional<Box2d>> boxes = performerBoxes(dets, hints, 200);
+  ASSERT_EQ(boxes.size(), 200u);
+  int performerFrames = 0, passerFrames = 0;
+  for (int j = 0; j < 200; ++j) {
+    ASSERT_TRUE(boxes[j].has_value()) << "frame " << j;
+    const bool isPerformer = boxes[j]->x1 == performer(j).x1;
+    performerFrames += isPerformer ? 1 : 0;
+    passerFrames += isPerformer ? 0 : 1;
+  }
+  EXPECT_EQ(performerFrames, 200);
+  EXPECT_EQ(passerFrames, 0);
+}
+
 }  // namespace
 }  // namespace s4d::sync
