@@ -69,6 +69,27 @@ CameraPath::CameraPath(std::vector<double> times, std::vector<Eigen::Isometry3d>
     rotations_.back().normalize();
     positions_.push_back(p.translation());
   }
+  // Departure of each interval's step from its neighbours' mean, kept where it is the largest
+  // of the three (the intervals beside a step depart by half of it).
+  const std::size_t n = positions_.size();
+  std::vector<double> departure(n > 1 ? n - 1 : 0, 0.0);
+  for (std::size_t k = 1; k + 2 < n; ++k) {
+    const Eigen::Vector3d before = positions_[k] - positions_[k - 1];
+    const Eigen::Vector3d step = positions_[k + 1] - positions_[k];
+    const Eigen::Vector3d after = positions_[k + 2] - positions_[k + 1];
+    departure[k] = (step - 0.5 * (before + after)).norm();
+  }
+  kinks_.assign(departure.size(), 0.0);
+  for (std::size_t k = 0; k < departure.size(); ++k) {
+    const double left = k > 0 ? departure[k - 1] : 0, right = k + 1 < n - 1 ? departure[k + 1] : 0;
+    if (departure[k] >= left && departure[k] >= right) kinks_[k] = departure[k];
+  }
+}
+
+double CameraPath::poseKinkAt(double t) const {
+  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+  if (it == times_.begin() || it == times_.end()) return 0;
+  return kinks_[static_cast<std::size_t>(it - times_.begin()) - 1];
 }
 
 Eigen::Isometry3d CameraPath::worldToCamera(double t) const {
@@ -137,8 +158,15 @@ VideoApex liftedVideoApex(const VideoObservations& v, const CameraPath& camera,
   int withKeypoints = 0, inWindow = 0;
   for (int j = first; j <= last; ++j) {
     const double t = j / fps;
-    const Eigen::Isometry3d w2c = camera.worldToCamera(clock.toMaster(t));
+    const double master = clock.toMaster(t);
+    const Eigen::Isometry3d w2c = camera.worldToCamera(master);
     times.push_back(t);
+    if (o.maxPoseKink > 0 && camera.poseKinkAt(master) > o.maxPoseKink) {
+      fromKeypoints.push_back(kNaN);  // no trustworthy camera pose: a gap
+      fromBoxes.push_back(kNaN);
+      for (std::vector<double>& track : tracks) track.push_back(kNaN);
+      continue;
+    }
     fromKeypoints.push_back(meanKeypointHeight(v, j, w2c, anchor, o));
     fromBoxes.push_back(boxBottomHeight(v, j, w2c, anchor));
     for (std::size_t q = 0; q < tracks.size(); ++q)

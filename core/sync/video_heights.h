@@ -33,9 +33,15 @@ class CameraPath {
              const Eigen::Isometry3d& lidarToCamera);
   bool empty() const { return times_.empty(); }
   Eigen::Isometry3d worldToCamera(double tMaster) const;
+  // How far the sensor's step over the pose interval holding tMaster departs from the mean
+  // of its two neighbours' steps (metres), when that interval is the most irregular of the
+  // three, else 0. A smooth head motion gives ~1 mm; a step of the scanner's head between
+  // two poses (which interpolation cannot follow) gives centimetres. 0 outside the poses.
+  double poseKinkAt(double tMaster) const;
 
  private:
   std::vector<double> times_;
+  std::vector<double> kinks_;  // per interval [times_[i], times_[i + 1]]
   std::vector<Eigen::Quaterniond> rotations_;
   std::vector<Eigen::Vector3d> positions_;
   Eigen::Isometry3d lidarToCamera_ = Eigen::Isometry3d::Identity();
@@ -74,6 +80,10 @@ struct VideoApexOptions {
   // frames dropped as outliers: a frame's camera pose comes from the LiDAR poses around it,
   // off by centimetres where the scanner steps (a 5.5 cm step moved one apex by 4-10 ms).
   FlightApexOptions flight{0.245, 9.81, 4, 6, 2, 3.0, 0.01};
+  // Frames whose camera pose falls in an interval with a kink above this (metres, see
+  // CameraPath::poseKinkAt) are gaps: the interpolated pose there is off by up to the
+  // scanner's step (5.5 cm, 55 mm of camera height at one frame). 0 = keep every frame.
+  double maxPoseKink = 0.01;
   // A re-timed apex further than this from the guess (seconds) is refused: the window
   // wandered off the flight (an image apex is off by tens of milliseconds, not more).
   double maxShift = 0.12;

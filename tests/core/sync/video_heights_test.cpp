@@ -247,6 +247,70 @@ TEST(VideoHeights, WorldHeightsTimeTheJumpTheImageRowsDoNot) {
   EXPECT_FALSE(liftedVideoApex(v, path, clock, Eigen::Vector3d::Zero(), 100.0).valid);
 }
 
+// The scanner's head drops 5.5 cm at one instant inside the flight (as the generator's does at
+// ~17.6 s); the 20 Hz poses hold it only before and after, so the interpolated camera is up to
+// 5.5 cm high in the video frames between. The path flags that interval (a kink of ~5.5 cm
+// where a smooth bob gives ~1 mm) and its frames are left out of the apex fit.
+TEST(VideoHeights, FramesWhereTheScannerStepsAreGaps) {
+  PiecewiseClock clock;
+  clock.segments.push_back({-std::numeric_limits<double>::infinity(), {1000.3, 1e-4}});
+  const double apexMaster = 1003.4137, stepAt = apexMaster + 0.1 + 0.031;
+  const auto trueLidarPose = [&](double tm) {
+    Eigen::Isometry3d p = bobbingLidarPose(tm - 1000);
+    if (tm > stepAt) p.translation().z() -= 0.055;
+    return p;
+  };
+  std::vector<double> times;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < 200; ++i) {
+    times.push_back(1000 + i / 20.0);
+    poses.push_back(trueLidarPose(times.back()));
+  }
+  const CameraPath path(times, poses, lidarToCamera());
+  EXPECT_NEAR(path.poseKinkAt(stepAt), 0.055, 0.003);
+  EXPECT_EQ(path.poseKinkAt(stepAt - 0.05), 0.0);  // beside the step: half of it, not kept
+  EXPECT_EQ(path.poseKinkAt(stepAt + 0.05), 0.0);
+  EXPECT_LT(path.poseKinkAt(1002.02), 0.002);  // the smooth bob
+  EXPECT_EQ(path.poseKinkAt(0.0), 0.0);        // outside the poses
+  VideoObservations v;
+  v.camera.width = 1920;
+  v.camera.height = 1080;
+  v.camera.fx = v.camera.fy = 1000;
+  v.camera.cx = 960;
+  v.camera.cy = 540;
+  v.camera.fps = 30;
+  for (int j = 0; j < 240; ++j) {
+    const double tm = clock.toMaster(j / 30.0);
+    const Eigen::Isometry3d w2c = lidarToCamera() * trueLidarPose(tm).inverse();
+    const double lift = flight(tm, apexMaster) - 0.1;
+    CocoSkeleton s{};
+    for (int q = 0; q < kCocoJointCount; ++q) {
+      const double x = 0.02 * q - 0.15;
+      const auto px =
+          projectWorldPoint(v.camera, w2c, Eigen::Vector3d(x, 0.05 * x, 0.1 * q + lift));
+      s[q] = {px->x(), px->y(), 0.9};
+    }
+    const auto foot = projectWorldPoint(v.camera, w2c, Eigen::Vector3d(0, 0, lift));
+    v.boxes.push_back(Box2d{foot->x() - 80, foot->y() - 350, foot->x() + 80, foot->y()});
+    v.keypoints.push_back(s);
+  }
+  const double apexVideo = clock.toStream(apexMaster);
+  VideoApexOptions keepAll;
+  keepAll.maxPoseKink = 0;
+  keepAll.flight.maxOutliers = 0;
+  VideoApexOptions dropSteps = keepAll;
+  dropSteps.maxPoseKink = 0.01;
+  const VideoApex kept =
+      liftedVideoApex(v, path, clock, Eigen::Vector3d::Zero(), apexVideo, keepAll);
+  const VideoApex dropped =
+      liftedVideoApex(v, path, clock, Eigen::Vector3d::Zero(), apexVideo, dropSteps);
+  ASSERT_TRUE(kept.valid);
+  ASSERT_TRUE(dropped.valid);
+  EXPECT_GT(std::abs(kept.time - apexVideo), 1e-3);
+  EXPECT_LT(std::abs(dropped.time - apexVideo), 3e-4);
+  EXPECT_LT(dropped.samples, kept.samples);
+}
+
 TEST(VideoHeights, PerformerKeypointsByOverlap) {
   std::vector<std::optional<Box2d>> boxes{Box2d{0, 0, 10, 20}, std::nullopt, Box2d{5, 5, 15, 25}};
   std::vector<Detection> dets(4);
