@@ -1,5 +1,6 @@
 #include "core/fit/fit_options.h"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 
 #include "core/base/error.h"
 #include "core/base/file_util.h"
+#include "core/fit/preset_entries.h"
 
 namespace s4d::fit {
 namespace {
@@ -50,6 +52,7 @@ const std::vector<Field>& fields() {
       S4D_INT("min_human_points", minHumanPoints),
       S4D_REAL("max_correspondence", maxCorrespondence),
       S4D_REAL("stable_foot_speed", stableFootSpeed),
+      S4D_REAL("w_penetration", wPenetration),
       S4D_REAL("contact_radius", contactRadius),
       S4D_INT("iterations", iterations),
       S4D_INT("outer_rounds", outerRounds),
@@ -90,28 +93,21 @@ void FitOptions::check() const {
   require(threads >= 0 && threads <= 256, "threads must be in [0, 256]");
 }
 
-FitOptions readFitPreset(const std::filesystem::path& path, const FitOptions& base) {
-  const std::string file = path.string();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readFileText(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw FormatError(file, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object()) throw FormatError(file, "a fit preset must be a JSON object");
+FitOptions applyPresetEntries(const std::string& file, const std::vector<PresetEntry>& entries,
+                              const FitOptions& base) {
   FitOptions o = base;
-  for (auto it = j.begin(); it != j.end(); ++it) {
+  for (const PresetEntry& e : entries) {
     const Field* field = nullptr;
     for (const Field& f : fields())
-      if (it.key() == f.key) field = &f;
-    if (!field) throw FormatError(file, "unknown key \"" + it.key() + "\"");
-    if (!it->is_number()) throw FormatError(file, "key \"" + it.key() + "\" must be a number");
+      if (e.key == f.key) field = &f;
+    if (!field) throw FormatError(file, "unknown key \"" + e.key + "\"");
+    if (!e.number) throw FormatError(file, "key \"" + e.key + "\" must be a number");
+    const double v = *e.number;
     if (field->real) {
-      *field->real(o) = it->get<double>();
+      *field->real(o) = v;
     } else {
-      const double v = it->get<double>();
       if (v != std::floor(v) || std::abs(v) > 1e9)
-        throw FormatError(file, "key \"" + it.key() + "\" must be an integer");
+        throw FormatError(file, "key \"" + e.key + "\" must be an integer");
       *field->integer(o) = static_cast<int>(v);
     }
   }
@@ -121,6 +117,38 @@ FitOptions readFitPreset(const std::filesystem::path& path, const FitOptions& ba
     throw FormatError(file, e.what());
   }
   return o;
+}
+
+namespace {
+
+std::vector<PresetEntry> readJsonPresetEntries(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFileText(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(file, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw FormatError(file, "a fit preset must be a JSON object");
+  std::vector<PresetEntry> entries;
+  for (auto it = j.begin(); it != j.end(); ++it)
+    entries.push_back(
+        {it.key(), it->is_number() ? std::optional<double>(it->get<double>()) : std::nullopt});
+  return entries;
+}
+
+}  // namespace
+
+bool isYamlPresetPath(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".yaml" || ext == ".yml";
+}
+
+FitOptions readFitPreset(const std::filesystem::path& path, const FitOptions& base) {
+  return applyPresetEntries(
+      path.string(),
+      isYamlPresetPath(path) ? readYamlPresetEntries(path) : readJsonPresetEntries(path), base);
 }
 
 std::string fitPresetJson(const FitOptions& options) {
@@ -135,9 +163,22 @@ std::string fitPresetJson(const FitOptions& options) {
   return j.dump(2) + "\n";
 }
 
+std::string fitPresetYaml(const FitOptions& options) {
+  // Every value through nlohmann's number formatting: the text reads back to the same
+  // double (JSON numbers are valid YAML scalars).
+  std::string out = "# SLOPER4D Studio fit preset\n";
+  FitOptions copy = options;
+  for (const Field& f : fields()) {
+    const nlohmann::json v =
+        f.real ? nlohmann::json(*f.real(copy)) : nlohmann::json(*f.integer(copy));
+    out += std::string(f.key) + ": " + v.dump() + "\n";
+  }
+  return out;
+}
+
 void writeFitPreset(const std::filesystem::path& path, const FitOptions& options) {
   options.check();
-  writeFileAtomic(path, fitPresetJson(options));
+  writeFileAtomic(path, isYamlPresetPath(path) ? fitPresetYaml(options) : fitPresetJson(options));
 }
 
 }  // namespace s4d::fit

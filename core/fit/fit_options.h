@@ -1,8 +1,9 @@
 #pragma once
 // Options of the joint fit (the SLOPER4D optimization): weights of every loss term, the
 // segment length and overlap, solver iterations, the stable-foot threshold, the robust-loss
-// scale, the density of the mesh samples and threads. A JSON preset file holds any subset
-// of the fields under the same names; unknown keys are refused.
+// scale, the density of the mesh samples and threads. A preset file (JSON, or YAML when it
+// ends in .yaml/.yml) holds any subset of the fields under the same names; unknown keys are
+// refused.
 
 #include <filesystem>
 #include <string>
@@ -53,8 +54,15 @@ struct FitOptions {
   double maxCorrespondence = 0.3;   // metres: farther nearest neighbours are ignored
 
   // --- Contact.
-  double stableFootSpeed = 0.1;  // m/s: a foot is stable when its vertices move slower
-  double contactRadius = 0.3;    // metres: scene points farther from a foot are ignored
+  // m/s: a foot is stable when its vertices move slower, into and out of the frame, in
+  // the IMU motion (0.15 and 0.3, or a +-2 frame window, mark more planted feet but also
+  // walking ones: G-MPJPE and penetration grew on seed 1; measured).
+  double stableFootSpeed = 0.1;
+  // Foot vertices below the local scene plane (in any frame) are pushed up to it. Off by
+  // default: on the scene map's planes it lowered penetration (2.3 -> 1.2 mm) but raised
+  // G-MPJPE (10.9 -> 19.0 mm) on seed 1 (measured).
+  double wPenetration = 0.0;
+  double contactRadius = 0.3;  // metres: scene points farther from a foot are ignored
 
   // --- Solver.
   int iterations = 15;  // Ceres iterations per outer round
@@ -65,13 +73,17 @@ struct FitOptions {
   void check() const;
 };
 
-// Reads a JSON preset: an object with any of the fields above (snake_case names, see
-// presetKeys()). Throws FormatError naming the file and the key for unknown keys, wrong
-// types or values check() refuses. Fields the file does not name keep `base`'s values.
+// Reads a preset: a JSON object, or a YAML mapping when the name ends in .yaml/.yml, with
+// any of the fields above (snake_case names, see fitPresetJson()). Throws FormatError
+// naming the file and the key for unknown keys, wrong types or values check() refuses.
+// Fields the file does not name keep `base`'s values.
 FitOptions readFitPreset(const std::filesystem::path& path, const FitOptions& base = {});
-// Writes every field (atomically).
+// Writes every field (atomically), as YAML when the name ends in .yaml/.yml, else JSON.
 void writeFitPreset(const std::filesystem::path& path, const FitOptions& options);
-// The preset as JSON text (every field).
+// The preset as JSON / YAML text (every field).
 std::string fitPresetJson(const FitOptions& options);
+std::string fitPresetYaml(const FitOptions& options);
+// True when `path` ends in .yaml or .yml (any case).
+bool isYamlPresetPath(const std::filesystem::path& path);
 
 }  // namespace s4d::fit

@@ -98,11 +98,14 @@ struct FrameData {
   }
 };
 
-// Stable foot vertices of one frame onto their scene planes (point q, unit normal n).
+// Stable foot vertices of one frame onto their scene planes (point q, unit normal n); a
+// hinge touch only pushes a vertex that is below its plane up to it (0 above).
 struct FrameContact {
   struct Touch {
     Eigen::Vector3d a, q, n;
     int joint = 0;
+    bool hinge = false;
+    double weight = 1.0;  // square root of the touch's weight relative to the term's
   };
   PosedContext ctx;
   const FrameGeometry* fg = nullptr;
@@ -116,8 +119,9 @@ struct FrameContact {
       const Touch& t = touches[k];
       T w[3];
       ctx.world(x, c, *fg, t.joint, t.a, w);
-      r[k] = T(t.n[0]) * (w[0] - T(t.q[0])) + T(t.n[1]) * (w[1] - T(t.q[1])) +
-             T(t.n[2]) * (w[2] - T(t.q[2]));
+      const T d = T(t.n[0]) * (w[0] - T(t.q[0])) + T(t.n[1]) * (w[1] - T(t.q[1])) +
+                  T(t.n[2]) * (w[2] - T(t.q[2]));
+      r[k] = T(t.weight) * ((t.hinge && d > T(0)) ? T(0) : d);
     }
     return true;
   }

@@ -270,7 +270,9 @@ class RoundProblem {
   }
 
   // Per stable sole set, its lowest vertex onto the local scene plane: the set's vertices
-  // span a few centimetres of height, so pulling all of them would sink the foot.
+  // span a few centimetres of height, so pulling all of them would sink the foot. In every
+  // frame, foot vertices below (or just above) their plane get a hinge that only pushes up:
+  // a rotated foot would otherwise sink the vertex that was not the lowest.
   void addContact(int i) {
     if (!in_.scene || in_.scene->size() == 0) return;
     const FrameGeometry& fg = g_.frames[i];
@@ -278,8 +280,12 @@ class RoundProblem {
     auto* functor = new rs::FrameContact;
     functor->ctx = ctx_;
     functor->fg = &fg;
+    const bool contact = o_.wContact > 0, hinge = o_.wPenetration > 0;
+    const double hingeWeight = contact ? std::sqrt(o_.wPenetration / o_.wContact) : 1.0;
+    constexpr double kHingeMargin = 0.02;  // metres: vertices this close may sink next round
+    constexpr double kFloorNormalZ = 0.8;  // planes steeper than about 37 degrees: no hinge
     for (int s = 0; s < 4; ++s) {
-      if (!fg.footStable[s]) continue;
+      if (!fg.footStable[s] && !hinge) continue;
       double lowest = std::numeric_limits<double>::infinity();
       int best = -1;
       std::optional<ScenePlane> bestPlane;
@@ -289,13 +295,17 @@ class RoundProblem {
         if (!plane) continue;
         const double h = plane->signedDistance(p);
         if (h < lowest) lowest = h, best = static_cast<int>(k), bestPlane = plane;
+        // Only floors hold a foot up: a riser's or wall's normal has no sign to trust.
+        if (hinge && h < kHingeMargin && plane->normal.z() > kFloorNormalZ)
+          functor->touches.push_back({fg.footOffsets[s][k], plane->point, plane->normal,
+                                      fg.footJoints[s][k], true, hingeWeight});
       }
-      if (best < 0) continue;
-      functor->touches.push_back(
-          {fg.footOffsets[s][best], bestPlane->point, bestPlane->normal, fg.footJoints[s][best]});
+      if (best < 0 || !fg.footStable[s] || !contact) continue;
+      functor->touches.push_back({fg.footOffsets[s][best], bestPlane->point, bestPlane->normal,
+                                  fg.footJoints[s][best], false, 1.0});
     }
     const int m = static_cast<int>(functor->touches.size());
-    addGrouped(kContact, o_.wContact, functor, m, {i});
+    addGrouped(kContact, contact ? o_.wContact : o_.wPenetration, functor, m, {i});
   }
 
   void addSlide(int i) {

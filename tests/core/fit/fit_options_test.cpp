@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include "core/base/error.h"
 #include "core/fit/fit_options.h"
@@ -15,11 +16,17 @@ void writeText(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
 
+std::string readFileTextForTest(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 TEST(FitOptions, DefaultsAreValid) {
   FitOptions o;
   EXPECT_NO_THROW(o.check());
   EXPECT_EQ(o.segmentFrames, 100);
   EXPECT_DOUBLE_EQ(o.stableFootSpeed, 0.1);
+  EXPECT_DOUBLE_EQ(o.wPenetration, 0.0);
 }
 
 TEST(FitOptions, CheckRefusesBadValues) {
@@ -90,6 +97,71 @@ TEST(FitPreset, BadPresetsNameFileAndProblem) {
   writeText(dir / "array.json", R"([1, 2])");
   expectFormatError(dir / "array.json", "object");
   EXPECT_THROW(readFitPreset(dir / "missing.json"), FormatError);
+}
+
+// The same preset written by hand in both syntaxes gives the same options.
+TEST(FitPresetYaml, SamePresetInJsonAndYamlGivesIdenticalOptions) {
+  test::TempDir dir("fitpreset");
+  writeText(dir / "p.json",
+            R"({"w_contact": 2.5, "segment_frames": 40, "stable_foot_speed": 0.25,
+                "robust_scale": 1e-2, "pose_mode": 2})");
+  writeText(dir / "p.yaml",
+            "# tuned on seed 3\n"
+            "w_contact: 2.5\n"
+            "segment_frames: 40\n"
+            "stable_foot_speed: 0.25   # m/s\n"
+            "robust_scale: 1e-2\n"
+            "pose_mode: 2\n");
+  const FitOptions j = readFitPreset(dir / "p.json"), y = readFitPreset(dir / "p.yaml");
+  EXPECT_EQ(fitPresetJson(y), fitPresetJson(j));
+  EXPECT_EQ(y.segmentFrames, 40);
+  EXPECT_DOUBLE_EQ(y.robustScale, 0.01);
+  EXPECT_NE(fitPresetJson(y), fitPresetJson(FitOptions{}));
+  // Flow style and the .yml ending too.
+  writeText(dir / "p.yml",
+            "{w_contact: 2.5, segment_frames: 40, stable_foot_speed: 0.25, robust_scale: 0.01, "
+            "pose_mode: 2}");
+  EXPECT_EQ(fitPresetJson(readFitPreset(dir / "p.yml")), fitPresetJson(j));
+  EXPECT_EQ(fitPresetJson(resolveFitPreset((dir / "p.yaml").string())), fitPresetJson(j));
+}
+
+TEST(FitPresetYaml, WrittenYamlReadsBackEveryFieldExactly) {
+  test::TempDir dir("fitpreset");
+  FitOptions o;
+  o.wTrans = 0.1 + 0.2;  // not a short decimal: the text must keep every bit
+  o.sampleResolution = 0.0037;
+  o.outerRounds = 5;
+  writeFitPreset(dir / "p.YAML", o);
+  EXPECT_EQ(readFileTextForTest(dir / "p.YAML").rfind("# SLOPER4D", 0), 0u);
+  EXPECT_EQ(fitPresetJson(readFitPreset(dir / "p.YAML")), fitPresetJson(o));
+  EXPECT_EQ(readFitPreset(dir / "p.YAML").wTrans, o.wTrans);
+}
+
+TEST(FitPresetYaml, BadYamlPresetsNameFileAndKey) {
+  test::TempDir dir("fitpreset");
+  writeText(dir / "unknown.yaml", "w_contact: 1\nw_bogus: 2\n");
+  expectFormatError(dir / "unknown.yaml", "w_bogus");
+  writeText(dir / "type.yaml", "w_trans: big\n");
+  expectFormatError(dir / "type.yaml", "w_trans");
+  writeText(dir / "quoted.yaml", "w_trans: \"1.5\"\n");
+  expectFormatError(dir / "quoted.yaml", "w_trans");
+  writeText(dir / "list.yaml", "w_trans: [1, 2]\n");
+  expectFormatError(dir / "list.yaml", "w_trans");
+  writeText(dir / "inf.yaml", "w_trans: .inf\n");
+  expectFormatError(dir / "inf.yaml", "w_trans");
+  writeText(dir / "null.yaml", "w_trans:\n");
+  expectFormatError(dir / "null.yaml", "w_trans");
+  writeText(dir / "int.yaml", "segment_frames: 10.5\n");
+  expectFormatError(dir / "int.yaml", "segment_frames");
+  writeText(dir / "range.yaml", "w_contact: -1\n");
+  expectFormatError(dir / "range.yaml", "w_contact");
+  writeText(dir / "syntax.yaml", "w_trans: [1, 2\n");
+  expectFormatError(dir / "syntax.yaml", "YAML");
+  writeText(dir / "seq.yaml", "- 1\n- 2\n");
+  expectFormatError(dir / "seq.yaml", "mapping");
+  writeText(dir / "empty.yaml", "");
+  expectFormatError(dir / "empty.yaml", "mapping");
+  EXPECT_THROW(readFitPreset(dir / "missing.yaml"), FormatError);
 }
 
 }  // namespace

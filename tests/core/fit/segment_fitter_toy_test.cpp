@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/base/error.h"
+#include "core/body/body_parts.h"
 #include "core/fit/frame_geometry.h"
 #include "core/fit/segment_fitter.h"
 #include "fit_test_helpers.h"
@@ -139,6 +140,44 @@ TEST(SegmentFitterToy, CancelDuringIterations) {
   CancelAfter job(12);  // 10 geometry reports, then two iterations
   EXPECT_THROW(fitSegment(in, 0, 9, FitOptions{}, job), Cancelled);
   EXPECT_GE(job.fitting(), 1);
+}
+
+// The penetration hinge (w_penetration): a body walking 3 cm under a flat floor, with no
+// human points and no stable feet (1 m/s), is pushed up onto the floor with it and not
+// without it.
+TEST(SegmentFitterToy, PenetrationHingeLiftsSunkFeet) {
+  FitInput in = walkingInput(12, 1.0, 0.05);
+  std::vector<Eigen::Vector3f> floor;
+  for (int i = -40; i <= 80; ++i)
+    for (int j = -40; j <= 40; ++j) floor.emplace_back(0.025f * i, 0.025f * j, 0.0f);
+  in.scene = std::make_shared<const SceneIndex>(std::move(floor));
+  const FootVertexSets feet = findFootVertices(*in.model);
+  const ShapedBody shaped = shapeBody(*in.model, in.betas);
+  const auto lowest = [&](const SmplPose& pose, const Eigen::Vector3d& t) {
+    const BodyFrame b = evaluateFrame(*in.model, shaped, pose, t, true);
+    double z = 1e9;
+    for (const auto* set : {&feet.leftHeel, &feet.leftToe, &feet.rightHeel, &feet.rightToe})
+      for (const int v : *set) z = std::min(z, b.vertices(v, 2));
+    return z;
+  };
+  const double lift = lowest(in.frames[0].imuPose, in.frames[0].imuTrans);
+  for (auto& f : in.frames) {
+    f.humanPoints.clear();
+    f.imuTrans.z() -= lift + 0.03;  // lowest foot vertex 3 cm under z = 0
+  }
+  NullJobContext job;
+  FitOptions o;
+  o.poseMode = 0;
+  o.initFromPoints = 0;
+  const auto meanLowest = [&](const FitResult& r) {
+    double sum = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) sum += lowest(r.poses[i], r.trans[i]);
+    return sum / r.size();
+  };
+  o.wPenetration = 0;
+  EXPECT_NEAR(meanLowest(fitSegment(in, 0, 11, o, job)), -0.03, 0.005);
+  o.wPenetration = 10;
+  EXPECT_NEAR(meanLowest(fitSegment(in, 0, 11, o, job)), 0.0, 0.005);
 }
 
 }  // namespace
