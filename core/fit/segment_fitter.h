@@ -8,7 +8,8 @@
 // between the frame's human points and samples of the IMU mesh visible from the sensor
 // (point-to-plane from points to samples, point-to-point back, Cauchy loss), re-associated
 // over a few outer rounds; L_sc pulls stable feet onto the local scene plane and keeps them
-// from sliding, and pushes any sunk foot vertex up to the plane (w_penetration); L_pri keeps the orientation and the frame-to-frame translation near the IMU's.
+// from sliding, and pushes any sunk foot vertex up to the plane (w_penetration); L_pri keeps the
+// orientation and the frame-to-frame translation near the IMU's.
 
 #include <optional>
 #include <vector>
