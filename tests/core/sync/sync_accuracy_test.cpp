@@ -6,16 +6,21 @@
 //   S4D_MEASURE=1 test_sync --gtest_filter='SyncAccuracy.Measure*'
 // S4D_SYNC_CACHE=DIR keeps the generated folders (DIR/seedN) for later runs;
 // S4D_SYNC_SEQS=DIR1,DIR2,... measures existing generated folders instead.
-// Measured 2026-12-13 on `--headless synth --seconds 20 --seed N --lidar-beams 128` folders
-// (default offsets, 1024 columns, 1920 x 1080), seeds 1-5, errors imu ms / imu ppm / video ms /
-// video ppm (matched video jumps):
-//   1: -0.61 / 21.6 / -0.47 / 7.5 (4)     2: -0.32 / -11.1 / 0.20 / 104.0 (3)
-//   3: -1.46 / 69.9 / -3.43 / 116.2 (4)   4: 0.35 / -67.0 / 2.04 / -204.0 (4)
-//   5: -1.17 / 53.6 / -2.11 / 105.8 (4)
-// Offsets and the IMU drift meet the requirement; the video drift only on seed 1. The script
-// has 4 jumps (2 at each end, 17-18 s apart); each is timed to about 1-2 ms in the LiDAR
-// (feet band at 20 Hz) and 1-3.5 ms in the video (3 px keypoint noise on a performer 5-10 m
-// away), and 2 ms over 17 s is already 120 ppm.
+// Measured 2026-12-13 (after 937c2a6) on `--headless synth --seconds 20 --seed N --lidar-beams 128`
+// folders (default offsets, 1024 columns, 1920 x 1080), errors imu ms / imu ppm / video ms /
+// video ppm (matched video jumps); seeds 6-8 were never looked at while changing the estimator:
+//   1: -0.61 / 21.6 / -0.47 / 6.0 (4)     2: -0.32 / -11.1 / 0.35 / -27.7 (4)
+//   3: -1.46 / 69.9 / -3.48 / 187.9 (4)   4: 0.35 / -67.0 / 2.04 / -204.0 (4)
+//   5: -1.17 / 53.6 / -2.11 / 106.8 (4)   6: -0.17 / 84.8 / 1.30 / -22.3 (4)
+//   7: -1.73 / 36.9 / -0.33 / -125.7 (4)  8: -0.75 / -40.2 / -1.57 / 32.0 (4)
+// Offsets and the IMU drift meet the requirement; the video drift on 4 of 8 seeds. The limit is
+// the timing noise per jump, and the script has 4 jumps (2 at each end, 17 s apart: the drift's
+// standard error is the pair noise / 17.0 s). Per jump (rms over seeds 1-5): the LiDAR reference
+// 1.11 ms (the feet band sampled by beam rings at 20 Hz; not its range noise, see
+// MeasureNoiseFloor: seed 3's LiDAR alone costs its video 84 ppm), the video 1.19 ms (3 px
+// keypoint noise: with the detector noise off the video apexes of seeds 1-3 are within 0.67 ms,
+// 0.29 rms; the keypoint noise's Cramer-Rao bound is 0.6-1.2 ms per jump, 0.87 rms), so
+// 1.63 ms per pair, 96 ppm of drift at one standard deviation.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -102,7 +107,7 @@ void expectWithinRequirement(const SeedErrors& e, const std::string& what) {
 // One 20 s capture at the real scanner's resolution (128 beams x 1024 columns) with a small
 // video (the video's timing is the same at 320 x 180: the detector noise scales with the
 // image) meets the requirement with margin: seed 1, default offsets, measured video -0.47 ms
-// 7.5 ppm, IMU -0.61 ms 21.6 ppm. Not every seed does (see the table above); 256 columns
+// 6.0 ppm, IMU -0.61 ms 21.6 ppm. Not every seed does (see the table above); 256 columns
 // (lightSynthOptions) time the LiDAR jumps too coarsely (IMU drift 200-340 ppm off).
 TEST(SyncAccuracy, TwentySecondCaptureMeetsTheRequirement) {
   test::TempDir temp("sync");
