@@ -28,6 +28,7 @@ stage_build() { bash scripts/build.sh; }
 stage_tests() {
   (cd build && ctest --output-on-failure -j "$jobs" --timeout 900)
 }
+# Inside run_stage's `if !`, bash ignores set -e, so every step below says `|| return 1`.
 stage_sanitize() {
   if [ ! -f build-asan/build.ninja ]; then
     cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -38,14 +39,14 @@ stage_sanitize() {
   # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
   # set where the label is set, with the reason. No test carries it today.
   if [ "${S4D_ASAN_ALL:-0}" = 1 ]; then
-    ninja -C build-asan -j "${S4D_JOBS:-2}"
+    ninja -C build-asan -j "${S4D_JOBS:-2}" || return 1
     (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan)
     return
   fi
   local modules="pointcloud pickle npz formats labels project"
   local targets="s4d_crash_session test_reliability" m
   for m in $modules; do targets="$targets test_$m"; done
-  ninja -C build-asan -j "${S4D_JOBS:-2}" $targets
+  ninja -C build-asan -j "${S4D_JOBS:-2}" $targets || return 1
   # Each module's gtest binary runs all of its tests (ctest labels carry no module name).
   for m in $modules; do
     echo "--- asan: test_$m"
