@@ -119,6 +119,22 @@ void timeOneDraw(ui::ViewportWidget* viewport, Stats& wall, Stats& cpu) {
   }
 }
 
+// Counts the 3D view's draws: rendered() fires on every composite of the window, VTK's
+// EndEvent once per draw.
+struct DrawCounter {
+  explicit DrawCounter(ui::ViewportWidget* viewport) : window(viewport->renderWindow()) {
+    command->SetClientData(&count);
+    command->SetCallback(
+        [](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<long*>(n); });
+    observer = window->AddObserver(vtkCommand::EndEvent, command);
+  }
+  ~DrawCounter() { window->RemoveObserver(observer); }
+  vtkRenderWindow* window;
+  vtkNew<vtkCallbackCommand> command;
+  unsigned long observer = 0;
+  long count = 0;
+};
+
 }  // namespace
 
 class FrameStepGlTest : public QObject {
@@ -192,16 +208,10 @@ class FrameStepGlTest : public QObject {
       detail->setOptions(o);
     }
     const std::size_t budget = detail->options().pointBudget;
-    // rendered() fires on every composite of the window; VTK's EndEvent once per 3D draw.
-    long vtkDraws = 0, drawsInSteps = 0;
-    vtkNew<vtkCallbackCommand> countDraws;
-    countDraws->SetClientData(&vtkDraws);
-    countDraws->SetCallback(
-        [](vtkObject*, unsigned long, void* count, void*) { ++*static_cast<long*>(count); });
-    const unsigned long drawObserver =
-        w.viewport()->renderWindow()->AddObserver(vtkCommand::EndEvent, countDraws);
+    DrawCounter draws(w.viewport());
+    long drawsInSteps = 0;
 
-    Stats wall, guiCpu, processCpu, gl;
+    Stats wall, guiCpu, processCpu;
     const int steps = std::min(40, frames - 12);
     QAction* next = w.actions()->action("play.next");
     profilingApp()->startProfile();
@@ -210,7 +220,7 @@ class FrameStepGlTest : public QObject {
       const int frame = 10 + i;
       QElapsedTimer clock;
       const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID), proc0 = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
-      const long draws0 = vtkDraws;
+      const long draws0 = draws.count;
       clock.start();
       next->trigger();
       directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
@@ -236,7 +246,7 @@ class FrameStepGlTest : public QObject {
       }
       wall.values.push_back(clock.nsecsElapsed() * 1e-6);
       guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
-      drawsInSteps += vtkDraws - draws0;
+      drawsInSteps += draws.count - draws0;
       // Stepping is moving: the frame and the map together draw within the budget.
       if (detail->moving())
         QVERIFY2(drawnPoints(w) <= budget,
@@ -257,20 +267,12 @@ class FrameStepGlTest : public QObject {
                               .arg(w.videoPane()->frameIndex())
                               .arg(video)));
       QCOMPARE(panes->plotPanel()->playheadTime(), w.playback()->currentTime());
-      profilingApp()->stopProfile();
-      clock.start();
-      w.viewport()->requestRender();  // the step drew already: draw again to time the GL draw
-      const QImage img = w.viewport()->grabImage();  // renders the 3D view and reads it back
-      gl.values.push_back(clock.nsecsElapsed() * 1e-6);
-      QVERIFY(!img.isNull());
-      profilingApp()->startProfile(false);
     }
     profilingApp()->stopProfile();
     printProfile("frame step", steps, directMs);
-    w.viewport()->renderWindow()->RemoveObserver(drawObserver);
     // The interaction level against the full detail, each drawn for real a few times.
     Stats fullWall, fullCpu, coarseWall, coarseCpu;
-    const std::size_t coarsePoints = drawnPoints(w);
+    const std::size_t coarsePoints = drawnPoints(w), stepBudget = detail->budget();
     for (int k = 0; k < 6; ++k) {
       detail->moved();
       timeOneDraw(w.viewport(), coarseWall, coarseCpu);
@@ -280,23 +282,23 @@ class FrameStepGlTest : public QObject {
     QCOMPARE(drawnPoints(w), allPoints(w));  // at rest: every point again
     for (int k = 0; k < 6; ++k) timeOneDraw(w.viewport(), fullWall, fullCpu);
     qInfo(
-        "3D draw (requested until shown): interaction level %zu points median %.1f ms wall, "
+        "3D draw (requested until shown): interaction level %zu points (adapted budget %zu) "
+        "median %.1f ms wall, "
         "%.1f ms GUI CPU; full detail %zu points median %.1f ms wall, %.1f ms GUI CPU; %.2f "
         "3D draws per step",
-        coarsePoints, coarseWall.median(), coarseCpu.median(), allPoints(w), fullWall.median(),
-        fullCpu.median(), static_cast<double>(drawsInSteps) / steps);
+        coarsePoints, stepBudget, coarseWall.median(), coarseCpu.median(), allPoints(w),
+        fullWall.median(), fullCpu.median(), static_cast<double>(drawsInSteps) / steps);
     qInfo(
         "frame step over %d steps (%zu-point frames, %s video): every pane updated after "
         "median %.1f ms, mean %.1f ms, max %.1f ms wall; GUI thread CPU mean %.1f ms max %.1f "
-        "ms; process CPU (all threads) mean %.1f ms; 3D view GL draw + read-back median %.1f "
-        "ms, max %.1f ms",
+        "ms; process CPU (all threads) mean %.1f ms",
         steps, seq->lidarFrame(11)->size(),
         hasVideo ? qPrintable(QString("%1x%2")
                                   .arg(w.videoPane()->image().width())
                                   .arg(w.videoPane()->image().height()))
                  : "no",
-        wall.median(), wall.mean(), wall.max(), guiCpu.mean(), guiCpu.max(), processCpu.mean(),
-        gl.median(), gl.max());
+        wall.median(), wall.mean(), wall.max(), guiCpu.mean(), guiCpu.max(), processCpu.mean());
+    QVERIFY(!w.viewport()->grabImage().isNull());
     QCOMPARE(vtkErrors_->errors, 0);
   }
 
@@ -328,7 +330,7 @@ class FrameStepGlTest : public QObject {
     });
     QSignalSpy lidarShown(w.sequenceView(), &app::SequenceViewController::lidarFrameShown);
     QSignalSpy videoShown(w.sequenceView(), &app::SequenceViewController::videoFrameShown);
-    QSignalSpy drawn(w.viewport(), &ui::ViewportWidget::rendered);
+    DrawCounter drawn(w.viewport());
     const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID);
     clock.start();
     stall.start();
@@ -341,11 +343,12 @@ class FrameStepGlTest : public QObject {
     qInfo(
         "scrub %.1f s (%ld playhead moves, %zu-point frames): longest event-loop stall %.1f ms "
         "(%ld loop turns); GUI thread busy %.0f%% of the time; shown: %d LiDAR frames, %d video "
-        "frames, %d 3D draws",
+        "frames, %d 3D draws; moving budget %zu points, last moving draw %.1f ms",
         wallMs / 1000, moves, w.sequenceView()->sequence()->lidarFrame(0)->size(),
         stall.longestMs(), stall.ticks(), 100.0 * guiMs / wallMs,
         static_cast<int>(lidarShown.count()), static_cast<int>(videoShown.count()),
-        static_cast<int>(drawn.count()));
+        static_cast<int>(drawn.count), layers->interactionDetail()->budget(),
+        layers->interactionDetail()->lastDrawMs());
     QVERIFY(moves > 0);  // how many depends on the machine's load: printed, not asserted
     // Where the scrub stopped, every pane catches up.
     const int frame = w.playback()->currentFrame();

@@ -23,9 +23,11 @@
 #include "widgets/layers/body_mesh_layer.h"
 #include "widgets/layers/camera_frustum_layer.h"
 #include "widgets/layers/human_points_layer.h"
+#include "widgets/layers/point_cloud_layer.h"
 #include "widgets/layers/scene_map_layer.h"
 #include "widgets/layers/scene_mesh_layer.h"
 #include "widgets/layers/trajectory_layer.h"
+#include "widgets/viewport/interaction_detail.h"
 #include "widgets/viewport/point_picker.h"
 #include "widgets/viewport/viewport_picker.h"
 #include "widgets/viewport/viewport_widget.h"
@@ -110,6 +112,45 @@ class SceneLayersGlTest : public QObject {
     QCOMPARE(s4d::ui::chooseLodLevel({1000, 400, 100}, 5000), 0);
     QCOMPARE(s4d::ui::chooseLodLevel({1000, 400, 100}, 50), 2);  // nothing fits: coarsest
     QCOMPARE(s4d::ui::chooseLodLevel({}, 50), -1);
+  }
+
+  // While moving, the point layers share a budget (in proportion to their points) and the
+  // budget follows the timed draws; a draw limit thins what is drawn, in pixels too.
+  void interactionLevelBoundsThePointsDrawn() {
+    using s4d::ui::adaptedBudget;
+    using s4d::ui::interactionLimits;
+    QCOMPARE(interactionLimits({100, 50}, 1000), (std::vector<std::size_t>{0, 0}));  // all fit
+    QCOMPARE(interactionLimits({300000, 100000}, 100000), (std::vector<std::size_t>{75000, 25000}));
+    QCOMPARE(interactionLimits({0, 200}, 100), (std::vector<std::size_t>{0, 100}));
+    s4d::ui::InteractionDetailOptions o;  // 20k..150k points, 30 ms a draw
+    QCOMPARE(adaptedBudget(o, 100000, 100000, 60.0), std::size_t{75000});  // halfway to 50k
+    QCOMPARE(adaptedBudget(o, 100000, 100000, 1.0), std::size_t{150000});  // capped
+    QCOMPARE(adaptedBudget(o, 30000, 30000, 300.0), std::size_t{20000});   // floored
+    QCOMPARE(adaptedBudget(o, 40000, 0, 50.0), std::size_t{40000});        // nothing timed
+    o.targetDrawMs = 0;
+    QCOMPARE(adaptedBudget(o, 40000, 40000, 500.0), std::size_t{150000});  // fixed budget
+
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    s4d::ui::PointCloudLayer layer(v.vp->renderer(), "grid");
+    layer.setPointSize(3);
+    layer.setCloud(grid(0.01f), 7);  // 40401 points
+    v.lookDown();
+    const QImage full = v.render();
+    const QRect centre(full.width() / 2 - 40, full.height() / 2 - 40, 80, 80);
+    const int fullPixels = nonBackground(full, centre);
+    QVERIFY(fullPixels > 5000);
+    layer.setDrawLimit(4000);
+    QCOMPARE(layer.drawnCount(), std::size_t{3673});  // every 11th of 40401
+    QCOMPARE(layer.pointCount(), std::size_t{40401});
+    const int thinPixels = nonBackground(v.render(), centre);
+    QVERIFY2(thinPixels > 0 && thinPixels < fullPixels * 2 / 3,
+             qPrintable(QString("%1 of %2 pixels").arg(thinPixels).arg(fullPixels)));
+    layer.setCloud(grid(0.02f), 8);  // the limit holds for the next cloud: 10201 points
+    QCOMPARE(layer.drawnCount(), std::size_t{3401});  // every 3rd
+    layer.setDrawLimit(0);
+    QCOMPARE(layer.drawnCount(), std::size_t{10201});
+    QCOMPARE(vtkErrors_->errors, 0);
   }
 
   void sceneMapDrawsTheLevelInBudgetAndToggles() {

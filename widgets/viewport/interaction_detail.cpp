@@ -2,6 +2,7 @@
 
 #include <vtkCommand.h>
 #include <vtkInteractorObserver.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderWindowInteractor.h>
 #include <QTimer>
 #include <algorithm>
@@ -28,14 +29,51 @@ std::vector<std::size_t> interactionLimits(const std::vector<std::size_t>& point
   return limits;
 }
 
+std::size_t adaptedBudget(const InteractionDetailOptions& options, std::size_t current,
+                          std::size_t drawn, double drawMs) {
+  const std::size_t hi = std::max(options.pointBudget, options.minPointBudget);
+  if (options.targetDrawMs <= 0) return options.pointBudget;
+  if (drawn == 0 || drawMs <= 0) return std::clamp(current, options.minPointBudget, hi);
+  const double ideal = static_cast<double>(drawn) * options.targetDrawMs / drawMs;
+  const double next = 0.5 * (static_cast<double>(current) + ideal);  // damped: one slow draw
+  return std::clamp(static_cast<std::size_t>(std::min(next, 1e12)), options.minPointBudget, hi);
+}
+
 InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetailOptions options)
     : viewport_(viewport), options_(options), restTimer_(new QTimer(this)) {
   restTimer_->setSingleShot(true);
   connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::rest);
+  budget_ = options_.pointBudget;
   watchCamera();
+  if (vtkRenderWindow* window = viewport_->renderWindow())
+    renderObserver_ =
+        window->AddObserver(vtkCommand::StartEvent, this, &InteractionDetail::onRenderStart);
+  connect(viewport_, &ViewportWidget::rendered, this, &InteractionDetail::onShown);
+}
+
+void InteractionDetail::onRenderStart(vtkObject*, unsigned long, void*) {
+  if (!moving_ || timingDraw_) return;
+  timingDraw_ = true;
+  timedPoints_ = 0;
+  for (const PointCloudLayer* layer : layers_)
+    if (layer->visible()) timedPoints_ += layer->drawnCount();
+  drawClock_.start();
+}
+
+void InteractionDetail::onShown() {
+  // rendered() also follows composites of other widgets: only the first after a draw counts.
+  if (!timingDraw_) return;
+  timingDraw_ = false;
+  lastDrawMs_ = drawClock_.nsecsElapsed() * 1e-6;
+  budget_ = adaptedBudget(options_, budget_, timedPoints_, lastDrawMs_);
+  // Rest is counted from the last moving draw too: when a step takes longer than restMs, the
+  // next step would otherwise find the full detail drawn in between (slower steps again).
+  if (moving_ && !cameraDragging_) restTimer_->start(options_.restMs);
 }
 
 InteractionDetail::~InteractionDetail() {
+  if (vtkRenderWindow* window = viewport_ ? viewport_->renderWindow() : nullptr)
+    if (renderObserver_) window->RemoveObserver(renderObserver_);
   vtkRenderWindowInteractor* rwi = viewport_ ? viewport_->interactor() : nullptr;
   if (vtkInteractorObserver* style = rwi ? rwi->GetInteractorStyle() : nullptr) {
     if (startObserver_) style->RemoveObserver(startObserver_);
@@ -78,6 +116,7 @@ void InteractionDetail::removeLayer(PointCloudLayer* layer) {
 
 void InteractionDetail::setOptions(const InteractionDetailOptions& options) {
   options_ = options;
+  budget_ = options_.pointBudget;
   if (moving_) applyLimits();
 }
 
@@ -95,6 +134,7 @@ void InteractionDetail::rest() {
   if (!moving_) return;
   moving_ = false;
   cameraDragging_ = false;
+  timingDraw_ = false;  // a moving draw not shown yet: its time would mix in the full one
   bool changed = false;
   for (PointCloudLayer* layer : layers_) {
     changed = changed || layer->drawnCount() != layer->pointCount();
@@ -109,7 +149,7 @@ void InteractionDetail::applyLimits() {
   counts.reserve(layers_.size());
   for (const PointCloudLayer* layer : layers_)
     counts.push_back(layer->visible() ? layer->pointCount() : 0);
-  const std::vector<std::size_t> limits = interactionLimits(counts, options_.pointBudget);
+  const std::vector<std::size_t> limits = interactionLimits(counts, budget_);
   // A hidden layer costs nothing to draw: it stays whole.
   for (std::size_t i = 0; i < layers_.size(); ++i) layers_[i]->setDrawLimit(limits[i]);
 }

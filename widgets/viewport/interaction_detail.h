@@ -2,8 +2,9 @@
 // The 3D view's interaction level: while the playhead moves (scrub, play, repeated steps) or
 // the camera is dragged, the point layers together draw at most a budget of points (an even
 // stride through each), so one software-GL draw costs a bounded time; once nothing has moved
-// for `restMs` the full detail is drawn once.
+// for `restMs` (and no moving draw was shown for as long) the full detail is drawn once.
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QPointer>
 #include <cstddef>
@@ -18,9 +19,19 @@ class PointCloudLayer;
 class ViewportWidget;
 
 struct InteractionDetailOptions {
-  std::size_t pointBudget = 150'000;  // points drawn in all while moving
-  int restMs = 150;                   // still this long: back to full detail
+  std::size_t pointBudget = 150'000;    // points drawn in all while moving, at most
+  std::size_t minPointBudget = 20'000;  // the adaptive budget never goes below this
+  // Each moving draw is timed (render start until shown); the budget follows so that one
+  // draw takes about this long on this machine now (0: a fixed budget of pointBudget).
+  double targetDrawMs = 30;
+  int restMs = 150;  // still this long: back to full detail
 };
+
+// The next moving budget from the last moving draw: `drawn` points took `drawMs`. Moves
+// halfway from `current` towards the budget that would have met the target, within
+// [minPointBudget, pointBudget].
+std::size_t adaptedBudget(const InteractionDetailOptions& options, std::size_t current,
+                          std::size_t drawn, double drawMs);
 
 // Each layer's share of `budget`, in proportion to its point count (0: draw all, when all
 // layers together fit). Layers with no points get 0.
@@ -45,6 +56,8 @@ class InteractionDetail : public QObject {
   // Back to full detail now (and request a render if that changed what is drawn).
   void rest();
   bool moving() const { return moving_; }
+  std::size_t budget() const { return budget_; }     // the moving budget now
+  double lastDrawMs() const { return lastDrawMs_; }  // the last timed moving draw (-1: none)
 
  signals:
   void rested();  // full detail is requested again after a move
@@ -54,13 +67,18 @@ class InteractionDetail : public QObject {
   void watchCamera();
   void onCameraDragStart(vtkObject*, unsigned long, void*);
   void onCameraDragEnd(vtkObject*, unsigned long, void*);
+  void onRenderStart(vtkObject*, unsigned long, void*);
+  void onShown();
 
   QPointer<ViewportWidget> viewport_;
   InteractionDetailOptions options_;
   std::vector<PointCloudLayer*> layers_;
   QTimer* restTimer_ = nullptr;
-  unsigned long startObserver_ = 0, endObserver_ = 0;
-  bool moving_ = false, cameraDragging_ = false;
+  unsigned long startObserver_ = 0, endObserver_ = 0, renderObserver_ = 0;
+  QElapsedTimer drawClock_;
+  std::size_t budget_ = 0, timedPoints_ = 0;
+  double lastDrawMs_ = -1;
+  bool moving_ = false, cameraDragging_ = false, timingDraw_ = false;
 };
 
 }  // namespace s4d::ui
