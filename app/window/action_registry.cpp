@@ -1,5 +1,6 @@
 #include "app/window/action_registry.h"
 
+#include <QMenuBar>
 #include <QSettings>
 #include <QWidget>
 
@@ -34,6 +35,16 @@ QAction* ActionRegistry::actionForShortcut(const QKeySequence& shortcut) const {
   return nullptr;
 }
 
+QString ActionRegistry::menuForMnemonic(const QKeySequence& shortcut) const {
+  if (shortcut.isEmpty()) return {};
+  // Only the menu bar's own menus: a submenu's mnemonic works only while its menu is open.
+  for (const QMenuBar* bar : owner_->findChildren<QMenuBar*>())
+    for (const QAction* menu : bar->actions())
+      if (QKeySequence::mnemonic(menu->text()) == shortcut)
+        return QString(menu->text()).remove('&');
+  return {};
+}
+
 QKeySequence ActionRegistry::defaultShortcut(const QString& id) const {
   QAction* a = action(id);
   return a ? a->property("defaultShortcut").value<QKeySequence>() : QKeySequence();
@@ -43,7 +54,11 @@ QString ActionRegistry::setShortcut(const QString& id, const QKeySequence& short
   QAction* a = action(id);
   if (!a) return tr("unknown action %1").arg(id);
   if (QAction* other = actionForShortcut(shortcut); other && other != a)
-    return tr("%1 is already the shortcut of \"%2\"").arg(shortcut.toString(QKeySequence::NativeText), other->text());
+    return tr("%1 is already the shortcut of \"%2\"")
+        .arg(shortcut.toString(QKeySequence::NativeText), other->text());
+  // Qt calls a key both a menu mnemonic and an action's shortcut "ambiguous" and runs neither.
+  if (const QString menu = menuForMnemonic(shortcut); !menu.isEmpty())
+    return tr("%1 opens the %2 menu").arg(shortcut.toString(QKeySequence::NativeText), menu);
   a->setShortcut(shortcut);
   QSettings settings;
   settings.setValue("shortcuts/" + id, shortcut.toString(QKeySequence::PortableText));
@@ -56,7 +71,7 @@ void ActionRegistry::loadUserShortcuts() {
   for (const QString& id : settings.childKeys()) {
     QAction* a = action(id);
     const QKeySequence key(settings.value(id).toString(), QKeySequence::PortableText);
-    if (a && !actionForShortcut(key)) a->setShortcut(key);
+    if (a && !actionForShortcut(key) && menuForMnemonic(key).isEmpty()) a->setShortcut(key);
   }
   settings.endGroup();
 }

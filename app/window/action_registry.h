@@ -1,6 +1,7 @@
 #pragma once
 // Every user action of the studio with an id, a category and a default shortcut. Shortcuts
-// are configurable (stored in QSettings) and a shortcut already in use is refused.
+// are configurable (stored in QSettings); a shortcut already in use, or a menu bar menu's
+// mnemonic (Alt+letter), is refused.
 
 #include <QAction>
 #include <QKeySequence>
@@ -25,6 +26,8 @@ class ActionRegistry : public QObject {
   QKeySequence defaultShortcut(const QString& id) const;
   // The action that already uses this shortcut, if any.
   QAction* actionForShortcut(const QKeySequence& shortcut) const;
+  // The menu-bar menu whose mnemonic (Alt+letter) this shortcut is, if any.
+  QString menuForMnemonic(const QKeySequence& shortcut) const;
   void loadUserShortcuts();
 
  private:

@@ -118,7 +118,7 @@ FitController::FitController(MainWindow* window)
   QAction* acceptAction =
       a->add("fit.accept", tr("Accept the selected fit"), tr("Fit"), QKeySequence(tr("Alt+A")));
   QAction* rejectAction =
-      a->add("fit.reject", tr("Reject the selected fit"), tr("Fit"), QKeySequence(tr("Alt+R")));
+      a->add("fit.reject", tr("Reject the selected fit"), tr("Fit"), QKeySequence(tr("Alt+X")));
   QAction* cancelAction = a->add("fit.cancel", tr("Cancel the queued fits"), tr("Fit"));
   QAction* presetAction = a->add("fit.loadPreset", tr("Load a fit preset file..."), tr("Fit"));
   panel_ = new ui::FitPanel(window);
@@ -297,7 +297,7 @@ void FitController::startNext() {
         }
         if (!last.isEmpty()) {
           previewKey_ = last;
-          setStatus(tr("Fitted %1 segment(s): review and accept (Alt+A) or reject (Alt+R).")
+          setStatus(tr("Fitted %1 segment(s): review and accept (Alt+A) or reject (Alt+X).")
                         .arg(records->size()));
           emit fitStored(last);
         }

@@ -5,7 +5,7 @@
 // undoable command), listed in the Fit dock with its state, errors and time; the selected
 // fit is shown as the fitted body beside the IMU body (before / after) and its per-frame
 // point-to-surface RMS, before and after, on the plot panel. Accept (Alt+A) and reject
-// (Alt+R) are undoable. A fit whose inputs changed since (label file, scene map, the
+// (Alt+X) are undoable. A fit whose inputs changed since (label file, scene map, the
 // project's sync, calibration and human-point edits) is listed as stale; the project's
 // human-point edits apply to the points a fit sees. New fits use the preset picked in the
 // dock (built-in or a JSON file; remembered in the settings). This controller owns the

@@ -70,7 +70,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   new FitController(this);         // Review > Fit segment (Ctrl+F), Fit dock
   new TrackEditController(
       this);                 // Tracks dock and menu: merge M, split Alt+M, accept A, performer P
-  new SyncController(this);  // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Alt+J
+  new SyncController(this);  // Sync dock and menu: detect Ctrl+J, mark K, fit clocks Ctrl+Alt+J
   new CalibrationController(
       this);                    // Calibration dock and menu: pick pairs Ctrl+K, solve Ctrl+Shift+K
   new CaptureController(this);  // Capture menu: map, trajectory check, detection, BVH to SMPL

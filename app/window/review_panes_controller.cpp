@@ -125,7 +125,7 @@ void ReviewPanesController::createActions(QMainWindow* window) {
             updateLoop(loopEnds->first, loopEnds->second);
           });
   connect(actions_->add("play.loopClear", tr("Clear the loop"), tr("Playback"),
-                        QKeySequence(tr("Alt+L"))),
+                        QKeySequence(tr("Shift+L"))),
           &QAction::triggered, this, [loopEnds, updateLoop] {
             *loopEnds = {0, -1};
             updateLoop(0, -1);

@@ -145,8 +145,8 @@ void SceneLayersController::registerActions(ActionRegistry& registry) {
   follow->setCheckable(true);
   connect(follow, &QAction::toggled, this, &SceneLayersController::setFollowPerformer);
   toggles_["follow"] = follow;
-  QAction* colour =
-      registry.add("layer.lidarColour", tr("Next LiDAR colouring"), tr("Layers"), freeKey("Alt+C"));
+  QAction* colour = registry.add("layer.lidarColour", tr("Next LiDAR colouring"), tr("Layers"),
+                                 freeKey("Shift+C"));
   connect(colour, &QAction::triggered, this, [this] {
     const int next = (lidarColourBy_ + 1) % kColourByNames.size();
     setLidarColourBy(next);

@@ -63,7 +63,7 @@ SyncController::SyncController(MainWindow* window) : QObject(window), window_(wi
        [this] { markAtPlayhead(); }},
       {"sync.delete", tr("Delete the selected sync peak"), "Shift+Del",
        [this] { remove(panel_->selectedId()); }},
-      {"sync.fit", tr("Fit and store the clock models"), "Alt+J", [this] { fitClocks(); }},
+      {"sync.fit", tr("Fit and store the clock models"), "Ctrl+Alt+J", [this] { fitClocks(); }},
       {"sync.cancel", tr("Cancel the sync peak detection"), "", [this] { cancelDetection(); }},
   };
   panel_ = new ui::SyncPanel(window);

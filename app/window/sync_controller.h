@@ -3,7 +3,7 @@
 // with their residuals after the fit; Sync > Detect suggestions (Ctrl+J) runs the detector
 // on the job runner (progress, cancel); Accept all (Ctrl+Shift+J) stores them; K marks a
 // peak at the playhead on the timeline's selected lane; Shift+Del deletes the selected peak;
-// Fit clocks (Alt+J) fits and stores sync.clock, after which the lanes re-place (the review
+// Fit clocks (Ctrl+Alt+J) fits and stores sync.clock, after which the lanes re-place (the review
 // panes re-read the project's clocks on every change). Dragging a peak on the timeline moves
 // it. Every edit is one undoable command through the project (Ctrl+Z).
 

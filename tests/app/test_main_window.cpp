@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QLabel>
+#include <QMap>
 #include <QMessageBox>
 #include <QSignalSpy>
 #include <QTest>
@@ -157,6 +158,26 @@ class MainWindowTest : public QObject {
     QVERIFY(w.actions()->setShortcut("play.next", QKeySequence(Qt::Key_F)).isEmpty());
     w.actions()->action("help.shortcuts")->trigger();
     QTRY_VERIFY(w.findChild<QDialog*>("shortcutsDialog"));
+  }
+
+  // Qt runs neither an action nor a menu when they share a key ("Ambiguous shortcut
+  // overload"): Alt+J once fitted no clocks because the Jobs menu owned it.
+  void noShortcutIsTakenTwiceOrIsAMenuMnemonic() {
+    app::MainWindow w;
+    QMap<QKeySequence, QString> owner;
+    for (QAction* a : w.actions()->actions())
+      for (const QKeySequence& key : a->shortcuts()) {
+        QVERIFY2(!owner.contains(key), qPrintable(key.toString() + " is the shortcut of both " +
+                                                   owner.value(key) + " and " + a->objectName()));
+        owner.insert(key, a->objectName());
+        QVERIFY2(w.actions()->menuForMnemonic(key).isEmpty(),
+                 qPrintable(a->objectName() + "'s " + key.toString() + " opens the " +
+                            w.actions()->menuForMnemonic(key) + " menu"));
+      }
+    QCOMPARE(w.actions()->menuForMnemonic(QKeySequence("Alt+J")), QString("Jobs"));
+    const QString problem = w.actions()->setShortcut("play.next", QKeySequence("Alt+J"));
+    QVERIFY2(problem.contains("Jobs menu"), qPrintable(problem));
+    QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_F));
   }
 
   void badFolderGivesAClearError() {
