@@ -158,6 +158,18 @@ Eigen::Isometry3d lidarToCamera() {
   return m;
 }
 
+// An empty observation set of a 1920 x 1080 camera at 30 fps (fx = fy = 1000, centred).
+VideoObservations fullHdObservations() {
+  VideoObservations v;
+  v.camera.width = 1920;
+  v.camera.height = 1080;
+  v.camera.fx = v.camera.fy = 1000;
+  v.camera.cx = 960;
+  v.camera.cy = 540;
+  v.camera.fps = 30;
+  return v;
+}
+
 TEST(VideoHeights, CameraPathInterpolatesAndLiftsHeights) {
   std::vector<double> times;
   std::vector<Eigen::Isometry3d> poses;
@@ -197,13 +209,7 @@ TEST(VideoHeights, WorldHeightsTimeTheJumpTheImageRowsDoNot) {
     poses.push_back(bobbingLidarPose(i / 20.0));
   }
   const CameraPath path(times, poses, lidarToCamera());
-  VideoObservations v;
-  v.camera.width = 1920;
-  v.camera.height = 1080;
-  v.camera.fx = v.camera.fy = 1000;
-  v.camera.cx = 960;
-  v.camera.cy = 540;
-  v.camera.fps = 30;
+  VideoObservations v = fullHdObservations();
   const double apexMaster = 1003.4137;
   const double apexVideo = clock.toStream(apexMaster);
   std::vector<double> rows, videoTimes;
@@ -272,13 +278,7 @@ TEST(VideoHeights, FramesWhereTheScannerStepsAreGaps) {
   EXPECT_EQ(path.poseKinkAt(stepAt + 0.05), 0.0);
   EXPECT_LT(path.poseKinkAt(1002.02), 0.002);  // the smooth bob
   EXPECT_EQ(path.poseKinkAt(0.0), 0.0);        // outside the poses
-  VideoObservations v;
-  v.camera.width = 1920;
-  v.camera.height = 1080;
-  v.camera.fx = v.camera.fy = 1000;
-  v.camera.cx = 960;
-  v.camera.cy = 540;
-  v.camera.fps = 30;
+  VideoObservations v = fullHdObservations();
   for (int j = 0; j < 240; ++j) {
     const double tm = clock.toMaster(j / 30.0);
     const Eigen::Isometry3d w2c = lidarToCamera() * trueLidarPose(tm).inverse();
