@@ -52,6 +52,8 @@ const std::vector<Field>& fields() {
       S4D_INT("min_human_points", minHumanPoints),
       S4D_REAL("max_correspondence", maxCorrespondence),
       S4D_REAL("stable_foot_speed", stableFootSpeed),
+      S4D_INT("stable_foot_window", stableFootWindow),
+      S4D_REAL("stable_foot_height", stableFootHeight),
       S4D_REAL("w_penetration", wPenetration),
       S4D_REAL("contact_radius", contactRadius),
       S4D_INT("iterations", iterations),
@@ -90,6 +92,7 @@ void FitOptions::check() const {
   require(poseMode >= 0 && poseMode <= 2, "pose_mode must be 0, 1 or 2");
   require(initFromPoints == 0 || initFromPoints == 1, "init_from_points must be 0 or 1");
   require(poseRounds >= 0 && poseRounds <= 100, "pose_rounds must be in [0, 100]");
+  require(stableFootWindow >= 1 && stableFootWindow <= 20, "stable_foot_window must be in [1, 20]");
   require(threads >= 0 && threads <= 256, "threads must be in [0, 256]");
 }
 

@@ -58,6 +58,11 @@ struct FitOptions {
   // the IMU motion (0.15 and 0.3, or a +-2 frame window, mark more planted feet but also
   // walking ones: G-MPJPE and penetration grew on seed 1; measured).
   double stableFootSpeed = 0.1;
+  // Frames over which that speed is measured (stable_feet.h): 1 = both frame-to-frame steps.
+  int stableFootWindow = 1;
+  // Metres: a sole whose lowest vertex is higher above the local scene plane is never
+  // stable (0 = no height test).
+  double stableFootHeight = 0.0;
   // Foot vertices below the local scene plane (in any frame) are pushed up to it. Off by
   // default: on the scene map's planes it lowered penetration (2.3 -> 1.2 mm) but raised
   // G-MPJPE (10.9 -> 19.0 mm) on seed 1 (measured).

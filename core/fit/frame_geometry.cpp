@@ -6,6 +6,7 @@
 #include "core/body/body_parts.h"
 #include "core/body/lbs.h"
 #include "core/body/visibility.h"
+#include "core/fit/stable_feet.h"
 
 namespace s4d::fit {
 namespace {
@@ -39,6 +40,20 @@ std::vector<int> dominantJoints(const BodyModel& model) {
   return out;
 }
 
+// Height of the set's lowest vertex above its local scene plane (NaN: no scene there).
+double lowestHeight(const SceneIndex& scene, const VertexMatrix& verts, const std::vector<int>& ids,
+                    double radius) {
+  double lowest = std::numeric_limits<double>::quiet_NaN();
+  for (const int i : ids) {
+    const Eigen::Vector3d p = verts.row(i).transpose();
+    const auto plane = scene.localPlane(p, radius);
+    if (!plane) continue;
+    const double h = plane->signedDistance(p);
+    if (!(h >= lowest)) lowest = h;
+  }
+  return lowest;
+}
+
 }  // namespace
 
 BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
@@ -59,16 +74,27 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
   const std::vector<int> skinJoint = dominantJoints(model);
   g.frames.resize(last - first + 1);
 
-  // Foot-set centroids of the IMU motion on [first-1, last+1] for the stability test.
-  const int lo = std::max(0, first - 1), hi = std::min(n - 1, last + 1);
-  std::vector<std::array<Eigen::Vector3d, 4>> footCentres(hi - lo + 1);
+  // Sole centroids and heights of the IMU motion on [first-w, last+w] for the stability test.
+  const int window = std::max(1, options.stableFootWindow);
+  const int lo = std::max(0, first - window), hi = std::min(n - 1, last + window);
+  SoleTrack soles;
+  soles.times.resize(hi - lo + 1);
+  soles.centres.resize(hi - lo + 1);
+  const bool heights = options.stableFootHeight > 0 && input.scene && input.scene->size() > 0;
+  if (heights) soles.heights.resize(hi - lo + 1);
   LidarSamplingOptions sampling;
   sampling.azimuthResolution = sampling.elevationResolution = options.sampleResolution;
   for (int i = lo; i <= hi; ++i) {
     job.throwIfCancelled();
     const FitFrame& f = input.frames[i];
     const BodyFrame body = evaluateFrame(model, shaped, f.imuPose, f.imuTrans, true);
-    for (int s = 0; s < 4; ++s) footCentres[i - lo][s] = centroid(body.vertices, sets[s]);
+    soles.times[i - lo] = f.time;
+    for (int s = 0; s < 4; ++s) {
+      soles.centres[i - lo][s] = centroid(body.vertices, sets[s]);
+      if (heights)
+        soles.heights[i - lo][s] =
+            lowestHeight(*input.scene, body.vertices, sets[s], options.contactRadius);
+    }
     if (i < first || i > last) continue;
     FrameGeometry& fg = g.frames[i - first];
     const Eigen::Vector3d origin = g.restPelvis + f.imuTrans;
@@ -103,23 +129,12 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
     job.reportProgress(static_cast<double>(i - first + 1) / (last - first + 1),
                        "precomputing body geometry");
   }
-  // Stable: the set's centroid moves slower than the threshold both into and out of the
-  // frame. One-sided speeds, not a central difference: at a jump's apex the foot passes
-  // the same height on both sides, so a central difference reads "still" in mid-air.
-  const auto speed = [&](int a, int b, int s) {
-    const double dt = input.frames[b].time - input.frames[a].time;
-    if (!(dt > 0)) return std::numeric_limits<double>::infinity();
-    return (footCentres[b - lo][s] - footCentres[a - lo][s]).norm() / dt;
-  };
-  for (int i = first; i <= last; ++i) {
-    const bool before = i - 1 >= lo, after = i + 1 <= hi;
-    for (int s = 0; s < 4; ++s) {
-      double v = (before || after) ? 0.0 : std::numeric_limits<double>::infinity();
-      if (before) v = std::max(v, speed(i - 1, i, s));
-      if (after) v = std::max(v, speed(i, i + 1, s));
-      g.frames[i - first].footStable[s] = v < options.stableFootSpeed;
-    }
-  }
+  StableFootRule rule;
+  rule.speed = options.stableFootSpeed;
+  rule.window = window;
+  rule.maxHeight = heights ? options.stableFootHeight : 0.0;
+  const auto planted = plantedSoles(soles, first - lo, last - lo, rule);
+  for (int i = first; i <= last; ++i) g.frames[i - first].footStable = planted[i - first];
   return g;
 }
 

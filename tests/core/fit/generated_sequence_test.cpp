@@ -6,9 +6,12 @@
 #include <cstdlib>
 
 #include "core/base/error.h"
+#include "core/body/body_parts.h"
+#include "core/body/lbs.h"
 #include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/foot_metrics.h"
+#include "core/fit/frame_geometry.h"
 #include "core/fit/icp_baseline.h"
 #include "core/fit/map_floor.h"
 #include "core/fit/mesh_floor.h"
@@ -271,6 +274,60 @@ TEST(GeneratedFitSeeds, DISABLED_MeasureSequenceByBlock) {
                 imu.globalMpjpe[i], fitted.globalMpjpe[i]);
   std::printf("whole: IMU %.1f fit %.1f mm, %.1f s\n", imu.meanGlobalMpjpe, fitted.meanGlobalMpjpe,
               fit.seconds);
+}
+
+// How well the stable-foot marks of the fit (from the IMU motion) find the truth's planted
+// soles (lowest vertex within 5 cm of the mesh floor, moving under 0.1 m/s, as footMetrics
+// counts contact): precision and recall per sequence (run by hand: S4D_FIT_SEQ=DIR
+// [S4D_FIT_PRESET=FILE] --gtest_also_run_disabled_tests).
+TEST(GeneratedFitSeeds, DISABLED_StableFootMarks) {
+  const char* dir = std::getenv("S4D_FIT_SEQ");
+  if (!dir) GTEST_SKIP() << "S4D_FIT_SEQ not set";
+  NullJobContext job;
+  const FitInput in = loadFitInput(dir, {}, job);
+  const int n = static_cast<int>(in.frames.size());
+  SmplMotion truth = truthMotion(dir);
+  const MeshFloor floor(readPlyMesh(fs::path(dir) / "ground_truth" / "scene_mesh.ply"));
+  const FootVertexSets feet = findFootVertices(*in.model);
+  const std::array<const std::vector<int>*, 4> sets = {&feet.leftHeel, &feet.leftToe,
+                                                       &feet.rightHeel, &feet.rightToe};
+  std::vector<std::array<Eigen::Vector3d, 4>> centre(n);
+  std::vector<std::array<double, 4>> low(n);
+  truth.times.clear();
+  for (const auto& f : in.frames) truth.times.push_back(f.time);
+  forEachBodyFrame(*in.model, truth, LbsOptions{},
+                   [&](std::size_t i, const JointMatrix&, const VertexMatrix& v) {
+                     for (int s = 0; s < 4; ++s) {
+                       Eigen::Vector3d c = Eigen::Vector3d::Zero();
+                       double lowest = 1e9;
+                       for (const int id : *sets[s]) {
+                         const Eigen::Vector3d p = v.row(id).transpose();
+                         c += p;
+                         if (const auto z = floor.at(p)) lowest = std::min(lowest, p.z() - *z);
+                       }
+                       centre[i][s] = c / double(sets[s]->size());
+                       low[i][s] = lowest;
+                     }
+                   });
+  std::vector<std::array<bool, 4>> planted(n);
+  for (int i = 0; i + 1 < n; ++i)
+    for (int s = 0; s < 4; ++s) {
+      const Eigen::Vector3d d = centre[i + 1][s] - centre[i][s];
+      const double dt = in.frames[i + 1].time - in.frames[i].time;
+      if (low[i][s] <= 0.05 && low[i + 1][s] <= 0.05 && std::hypot(d.x(), d.y()) / dt < 0.1)
+        planted[i][s] = planted[i + 1][s] = true;
+    }
+  const BodyGeometry g = computeBodyGeometry(in, 0, n - 1, testOptions(), job);
+  int truePos = 0, marked = 0, real = 0;
+  for (int i = 0; i < n; ++i)
+    for (int s = 0; s < 4; ++s) {
+      marked += g.frames[i].footStable[s];
+      real += planted[i][s];
+      truePos += g.frames[i].footStable[s] && planted[i][s];
+    }
+  std::printf("stable marks: %d marked, %d planted in the truth, precision %.2f recall %.2f\n",
+              marked, real, marked ? double(truePos) / marked : 0.0,
+              real ? double(truePos) / real : 0.0);
 }
 
 }  // namespace
