@@ -8,6 +8,7 @@
 
 #include "core/base/error.h"
 #include "core/base/log.h"
+#include "widgets/common/background_priority.h"
 
 namespace s4d::app {
 
@@ -57,6 +58,9 @@ int JobRunner::submit(const QString& title, Work work, Done onDone, Failed onFai
   jobs_[job->id] = job;
   emit jobQueued(job->id, title);
   pool_.start([this, job, work = std::move(work)] {
+    // Jobs, and the threads they start (the video decoder opened with a sequence), yield
+    // to the GUI thread.
+    ui::lowerThisThreadToBackground();
     bool ok = false, cancelled = false;
     QString message;
     try {

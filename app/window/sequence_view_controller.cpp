@@ -16,6 +16,7 @@
 #include "widgets/timeline/timeline_widget.h"
 #include "widgets/video/qimage_from_rgb.h"
 #include "widgets/video/video_pane.h"
+#include "widgets/viewport/interaction_detail.h"
 #include "widgets/viewport/viewport_widget.h"
 
 namespace s4d::app {
@@ -38,6 +39,14 @@ SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject
   connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback, &ui::PlaybackController::seekTime);
   connect(sceneLayers_.get(), &SceneLayersController::bodiesShown, this,
           &SequenceViewController::releaseRendersIfFrameComplete);
+  if (ui::InteractionDetail* detail = sceneLayers_->interactionDetail())
+    detail->setFrameInProgress([this] { return frameInProgress(); });
+}
+
+bool SequenceViewController::frameInProgress() const {
+  const bool cloudPending = wantedLidarFrame_ >= 0 && lidarLayer_->tag() != wantedLidarFrame_ &&
+                            wantedLidarFrame_ != lidarFailedFrame_;
+  return cloudPending || sceneLayers_->bodiesPending() || videoInFlight_ >= 0;
 }
 
 SequenceViewController::~SequenceViewController() {
@@ -97,7 +106,7 @@ void SequenceViewController::clear() {
   lidarLayer_->clear();
   sceneLayers_->clear();
   trajectoryLayer_->setTrajectory({});
-  wantedVideoFrame_ = wantedLidarFrame_ = -1;
+  wantedVideoFrame_ = wantedLidarFrame_ = videoInFlight_ = lidarFailedFrame_ = -1;
   cameraInitialized_ = false;
   laneExtras_ = {};
   laneTracks_.reset();
@@ -144,6 +153,7 @@ void SequenceViewController::onFrameChanged(int frame, double time) {
   if (video_) {
     wantedVideoFrame_ = videoFrameForTime(time);
     if (wantedVideoFrame_ >= 0) video_->request(wantedVideoFrame_);
+    videoInFlight_ = wantedVideoFrame_;
   }
   panes_.timeline->setPlayheadTime(time);
   updateInspector(frame, time);
@@ -160,6 +170,7 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
                                            QString error) {
   if (!sequence_) return;
   if (!error.isEmpty()) {
+    lidarFailedFrame_ = frame;
     panes_.inspector->setSection(tr("Frame"), {{tr("error"), error}});
     panes_.viewport->releaseRenders();
     return;
@@ -175,6 +186,7 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
 }
 
 void SequenceViewController::onVideoFrame(int frame, QImage image, QString error) {
+  if (frame == videoInFlight_) videoInFlight_ = -1;  // shown or failed: no longer on its way
   if (!video_ ||
       !showDecodedVideoFrame(frame, wantedVideoFrame_, panes_.video->frameIndex(), !error.isEmpty()))
     return;

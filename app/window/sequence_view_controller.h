@@ -78,6 +78,9 @@ class SequenceViewController : public QObject {
   ui::TrajectoryLayer* trajectoryLayer() const { return trajectoryLayer_.get(); }
   // Scene map, bodies, performer points, frustum, picking (fed from the playhead).
   SceneLayersController* sceneLayers() const { return sceneLayers_.get(); }
+  // Some piece of the playhead's frame (LiDAR cloud, bodies, video frame) is still on its
+  // way: the 3D view's full detail waits for it.
+  bool frameInProgress() const;
   // Waits until the pending LiDAR load finished (tests only).
   void waitForLidarIdle();
 
@@ -107,6 +110,8 @@ class SequenceViewController : public QObject {
   std::shared_ptr<const overlay::OverlayInputs> laneTracks_;
   int wantedVideoFrame_ = -1;
   int wantedLidarFrame_ = -1;
+  int videoInFlight_ = -1;      // the wanted video frame until it (or its error) arrives
+  int lidarFailedFrame_ = -1;   // the last LiDAR frame that failed to load
   bool cameraInitialized_ = false;
 };
 

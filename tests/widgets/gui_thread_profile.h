@@ -4,8 +4,11 @@
 // "<receiver class>:<event type>", and an event-loop stall meter (the longest gap between
 // the runs of a 0 ms timer). Nothing here is asserted as a timing: tests print the figures.
 #include <time.h>
+#include <unistd.h>
 
 #include <QApplication>
+#include <QDir>
+#include <QFile>
 #include <QElapsedTimer>
 #include <QEvent>
 #include <QMetaEnum>
@@ -28,6 +31,32 @@ inline double processCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+// CPU time (user + system, ms) of each of this process's threads now, summed by name: the
+// GUI thread is "GUI"; Mesa names llvmpipe's rasterizer threads, other threads carry the
+// process name. Threads that ended are not counted.
+inline std::map<std::string, double> threadCpuByName() {
+  std::map<std::string, double> byName;
+  const long ticksPerMs = sysconf(_SC_CLK_TCK);
+  const std::string self = std::to_string(getpid());
+  QDir tasks("/proc/self/task");
+  for (const QString& tid : tasks.entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+    QFile statFile(tasks.filePath(tid) + "/stat");
+    if (!statFile.open(QIODevice::ReadOnly)) continue;
+    const QByteArray stat = statFile.readAll();
+    const int open = stat.indexOf('('), close = stat.lastIndexOf(')');
+    if (open < 0 || close < open) continue;
+    // Fields after the name: state is field 3, utime 14 and stime 15.
+    const QList<QByteArray> fields = stat.mid(close + 2).split(' ');
+    if (fields.size() < 13) continue;
+    const double ms = (fields[11].toDouble() + fields[12].toDouble()) * 1000.0 / ticksPerMs;
+    const std::string name = tid.toStdString() == self
+                                 ? "GUI"
+                                 : stat.mid(open + 1, close - open - 1).toStdString();
+    byName[name] += ms;
+  }
+  return byName;
 }
 
 class ProfilingApplication : public QApplication {
@@ -54,11 +83,36 @@ class ProfilingApplication : public QApplication {
     return v;
   }
 
+  // Records every outermost event delivered on the GUI thread that takes `thresholdMs` of
+  // wall time or more, and every gap of as long between two outermost events (time spent in
+  // the event dispatcher itself: polling, reading X events, compositing outside an event).
+  void startSlowLog(double thresholdMs) {
+    slow_.clear();
+    slowThresholdMs_ = thresholdMs;
+    slowClock_.start();
+    lastOuterEndMs_ = -1;
+    logging_ = true;
+  }
+  void stopSlowLog() { logging_ = false; }
+  struct SlowEvent {
+    std::string key;  // "<receiver class>:<event type>", or "(between events)"
+    double atMs = 0;  // since startSlowLog
+    double wallMs = 0, cpuMs = 0;
+  };
+  const std::vector<SlowEvent>& slowEvents() const { return slow_; }
+
   bool notify(QObject* receiver, QEvent* event) override {
+    if (logging_ && depth_ == 0 && QThread::currentThread() == thread())
+      return notifyLogged(receiver, event);
     if (!profiling_ || QThread::currentThread() != thread())
       return QApplication::notify(receiver, event);
-    const std::string key =
-        std::string(receiver->metaObject()->className()) + ":" + eventName(event->type());
+    return notifyProfiled(
+        receiver, event,
+        std::string(receiver->metaObject()->className()) + ":" + eventName(event->type()));
+  }
+
+  bool notifyProfiled(QObject* receiver, QEvent* event, const std::string& key) {
+    ++depth_;
     stack_.push_back(0.0);
     const double t0 = threadCpuMs();
     const bool result = QApplication::notify(receiver, event);
@@ -69,16 +123,38 @@ class ProfilingApplication : public QApplication {
     charge.first += total - nested;
     ++charge.second;
     if (!stack_.empty()) stack_.back() += total;
+    --depth_;
     return result;
   }
 
  private:
+  bool notifyLogged(QObject* receiver, QEvent* event) {
+    const double t0 = slowClock_.nsecsElapsed() * 1e-6, c0 = threadCpuMs();
+    if (lastOuterEndMs_ >= 0 && t0 - lastOuterEndMs_ >= slowThresholdMs_)
+      slow_.push_back({"(between events)", lastOuterEndMs_, t0 - lastOuterEndMs_, -1});
+    // The key is built before delivery: the receiver may be deleted by its event.
+    std::string key =
+        std::string(receiver->metaObject()->className()) + ":" + eventName(event->type());
+    ++depth_;
+    const bool result = profiling_ ? notifyProfiled(receiver, event, key)
+                                   : QApplication::notify(receiver, event);
+    --depth_;
+    lastOuterEndMs_ = slowClock_.nsecsElapsed() * 1e-6;
+    if (lastOuterEndMs_ - t0 >= slowThresholdMs_)
+      slow_.push_back({std::move(key), t0, lastOuterEndMs_ - t0, threadCpuMs() - c0});
+    return result;
+  }
+
   static std::string eventName(QEvent::Type type) {
     const char* name = QMetaEnum::fromType<QEvent::Type>().valueToKey(type);
     return name ? name : std::to_string(static_cast<int>(type));
   }
 
-  bool profiling_ = false;
+  bool profiling_ = false, logging_ = false;
+  int depth_ = 0;  // events being delivered on the GUI thread now
+  double slowThresholdMs_ = 100, lastOuterEndMs_ = -1;
+  QElapsedTimer slowClock_;
+  std::vector<SlowEvent> slow_;
   std::map<std::string, std::pair<double, long>> charged_;  // ms, count
   std::vector<double> stack_;  // nested time of each event being delivered
 };

@@ -77,6 +77,43 @@ void printProfile(const char* what, int steps, double directMs) {
   qInfo("%s", qPrintable(text));
 }
 
+// A stall is an outermost GUI-thread event (or a gap between two) of this wall time or more.
+constexpr double kStallMs = 100;
+
+// What ran on the GUI thread in each stall, longest first: wall and GUI-thread CPU (wall far
+// above CPU: the thread waited, e.g. for the GL rasterizer's threads or a lock).
+void printSlowEvents(const char* what) {
+  std::vector<test::ProfilingApplication::SlowEvent> slow = profilingApp()->slowEvents();
+  std::sort(slow.begin(), slow.end(),
+            [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
+  QString text = QString("%1: %2 GUI-thread stalls of %3 ms or more")
+                     .arg(what)
+                     .arg(slow.size())
+                     .arg(kStallMs);
+  for (std::size_t i = 0; i < slow.size() && i < 12; ++i)
+    text += QString("; %1 at %2 s: %3 ms wall, %4 ms CPU")
+                .arg(QString::fromStdString(slow[i].key))
+                .arg(slow[i].atMs / 1000, 0, 'f', 2)
+                .arg(slow[i].wallMs, 0, 'f', 0)
+                .arg(slow[i].cpuMs, 0, 'f', 0);
+  qInfo("%s", qPrintable(text));
+}
+
+// Each thread's CPU between two snapshots (by name), largest first.
+void printThreadCpu(const char* what, const std::map<std::string, double>& before,
+                    const std::map<std::string, double>& after) {
+  std::vector<std::pair<double, std::string>> used;
+  for (const auto& [name, ms] : after) {
+    const auto b = before.find(name);
+    used.emplace_back(ms - (b == before.end() ? 0.0 : b->second), name);
+  }
+  std::sort(used.rbegin(), used.rend());
+  QString text = QString("%1: CPU by thread").arg(what);
+  for (const auto& [ms, name] : used)
+    if (ms > 0) text += QString("; %1 %2 ms").arg(QString::fromStdString(name)).arg(ms, 0, 'f', 0);
+  qInfo("%s", qPrintable(text));
+}
+
 struct Stats {
   std::vector<double> values;
   double mean() const {
@@ -314,6 +351,10 @@ class FrameStepGlTest : public QObject {
     QVERIFY(times.size() > 20);
     const double begin = times.front(), end = times.back();
     const double seconds = qEnvironmentVariableIntValue("S4D_MEASURE") ? 10.0 : 3.0;
+    // The opened window's first full-detail draw is not part of the scrub.
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.sequenceView()->shownLidarFrame() == 0 && !w.viewport()->renderPending(), 30000);
+    QTest::qWait(200);
     ui::TimelineWidget* timeline = w.timeline();
     test::StallMeter stall;
     QElapsedTimer clock;
@@ -334,10 +375,15 @@ class FrameStepGlTest : public QObject {
     const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID);
     clock.start();
     stall.start();
+    const std::map<std::string, double> threads0 = test::threadCpuByName();
+    profilingApp()->startSlowLog(kStallMs);
     mouse.start();
     QTest::qWait(static_cast<int>(seconds * 1000));
     mouse.stop();
+    profilingApp()->stopSlowLog();
     stall.stop();
+    printSlowEvents("scrub");
+    printThreadCpu("scrub", threads0, test::threadCpuByName());
     const double wallMs = clock.nsecsElapsed() * 1e-6;
     const double guiMs = cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
     qInfo(

@@ -153,6 +153,46 @@ class SceneLayersGlTest : public QObject {
     QCOMPARE(vtkErrors_->errors, 0);
   }
 
+  // A step whose pieces are not all in (renders held, or another pane's frame on its way)
+  // or whose moving draw is not shown yet is still a move: the rest timer waits for it, so a
+  // slow step is drawn at the interaction level and the full detail only comes once that
+  // draw is shown and the whole frame is in.
+  void restWaitsForTheFrameInProgress() {
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    s4d::ui::PointCloudLayer layer(v.vp->renderer(), "grid");
+    layer.setCloud(grid(0.01f), 1);  // 40401 points
+    v.lookDown();
+    v.render();
+    s4d::ui::InteractionDetailOptions o;
+    o.pointBudget = o.minPointBudget = 4000;
+    o.targetDrawMs = 0;  // a fixed budget
+    o.restMs = 40;
+    s4d::ui::InteractionDetail detail(v.vp, o);
+    detail.addLayer(&layer);
+    double drawnBeforeRest = -2;
+    connect(&detail, &s4d::ui::InteractionDetail::rested, this,
+            [&] { drawnBeforeRest = detail.lastDrawMs(); });
+    v.vp->holdRenders(10000);  // the step's pieces are late
+    detail.moved();
+    v.vp->requestRender();
+    QTest::qWait(8 * o.restMs);
+    QVERIFY(detail.moving());  // the old timer rested here: the full detail drawn next
+    QCOMPARE(layer.drawnCount(), std::size_t{3673});  // every 11th of 40401
+    QCOMPARE(drawnBeforeRest, -2.0);
+    bool videoLate = true;  // another pane's piece (the video frame) is still on its way
+    detail.setFrameInProgress([&] { return videoLate; });
+    v.vp->releaseRenders();  // the view's pieces are in: drawn thinned
+    QTRY_VERIFY_WITH_TIMEOUT(detail.lastDrawMs() >= 0 && !v.vp->renderPending(), 10000);
+    QTest::qWait(8 * o.restMs);
+    QVERIFY(detail.moving());  // still waiting for the video frame
+    videoLate = false;  // the whole frame is in: the rest follows
+    QTRY_VERIFY_WITH_TIMEOUT(!detail.moving(), 10000);
+    QVERIFY2(drawnBeforeRest >= 0, "rested before the held frame's moving draw was shown");
+    QCOMPARE(layer.drawnCount(), layer.pointCount());
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
   void sceneMapDrawsTheLevelInBudgetAndToggles() {
     View v;
     QVERIFY(QTest::qWaitForWindowExposed(&v.window));

@@ -1,5 +1,7 @@
 #include "widgets/common/latest_request_worker.h"
 
+#include "widgets/common/background_priority.h"
+
 namespace s4d::ui {
 
 LatestRequestWorker::LatestRequestWorker() : thread_([this] { run(); }) {}
@@ -35,6 +37,7 @@ void LatestRequestWorker::waitIdle() {
 }
 
 void LatestRequestWorker::run() {
+  lowerThisThreadToBackground();  // loading the next frame must not stall the GUI drawing it
   std::unique_lock lock(mutex_);
   while (true) {
     wake_.wait(lock, [this] { return stop_ || (hasPending_ && handler_); });

@@ -42,7 +42,7 @@ std::size_t adaptedBudget(const InteractionDetailOptions& options, std::size_t c
 InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetailOptions options)
     : viewport_(viewport), options_(options), restTimer_(new QTimer(this)) {
   restTimer_->setSingleShot(true);
-  connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::rest);
+  connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::onRestTimer);
   budget_ = options_.pointBudget;
   watchCamera();
   if (vtkRenderWindow* window = viewport_->renderWindow())
@@ -127,6 +127,19 @@ void InteractionDetail::moved() {
     restTimer_->stop();  // still dragging: the release starts the wait
   else
     restTimer_->start(options_.restMs);
+}
+
+void InteractionDetail::onRestTimer() {
+  // A frame still being put together (renders held for its pieces, another pane's piece on
+  // its way) or a moving draw not shown yet is still a move: resting now would draw that
+  // frame at full detail, and under load that slow draw holds up the next step. Wait again;
+  // the draw's end restarts the wait.
+  const bool viewBusy = viewport_ && (viewport_->rendersHeld() || viewport_->renderPending());
+  if (viewBusy || (frameInProgress_ && frameInProgress_())) {
+    restTimer_->start(options_.restMs);
+    return;
+  }
+  rest();
 }
 
 void InteractionDetail::rest() {

@@ -2,12 +2,15 @@
 // The 3D view's interaction level: while the playhead moves (scrub, play, repeated steps) or
 // the camera is dragged, the point layers together draw at most a budget of points (an even
 // stride through each), so one software-GL draw costs a bounded time; once nothing has moved
-// for `restMs` (and no moving draw was shown for as long) the full detail is drawn once.
+// for `restMs`, no moving draw was shown for as long and the view has no frame in progress
+// (renders held for a step's pieces, or a draw requested and not shown), the full detail is
+// drawn once.
 
 #include <QElapsedTimer>
 #include <QObject>
 #include <QPointer>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 class QTimer;
@@ -49,11 +52,17 @@ class InteractionDetail : public QObject {
   void addLayer(PointCloudLayer* layer);
   void removeLayer(PointCloudLayer* layer);
   void setOptions(const InteractionDetailOptions& options);
+  // Whether something else of the current frame is still on its way (e.g. its video
+  // frame): the rest waits for it too, so no full-detail draw lands inside a step.
+  void setFrameInProgress(std::function<bool()> inProgress) {
+    frameInProgress_ = std::move(inProgress);
+  }
   const InteractionDetailOptions& options() const { return options_; }
 
   // Something moved: draw the interaction level until `restMs` pass without a move.
   void moved();
-  // Back to full detail now (and request a render if that changed what is drawn).
+  // Back to full detail now, whatever is in progress (and request a render if that changed
+  // what is drawn).
   void rest();
   bool moving() const { return moving_; }
   std::size_t budget() const { return budget_; }     // the moving budget now
@@ -64,6 +73,7 @@ class InteractionDetail : public QObject {
 
  private:
   void applyLimits();
+  void onRestTimer();  // rests unless a frame is still in progress
   void watchCamera();
   void onCameraDragStart(vtkObject*, unsigned long, void*);
   void onCameraDragEnd(vtkObject*, unsigned long, void*);
@@ -73,6 +83,7 @@ class InteractionDetail : public QObject {
   QPointer<ViewportWidget> viewport_;
   InteractionDetailOptions options_;
   std::vector<PointCloudLayer*> layers_;
+  std::function<bool()> frameInProgress_;
   QTimer* restTimer_ = nullptr;
   unsigned long startObserver_ = 0, endObserver_ = 0, renderObserver_ = 0;
   QElapsedTimer drawClock_;
