@@ -21,6 +21,14 @@
 // keypoint noise: with the detector noise off the video apexes of seeds 1-3 are within 0.67 ms,
 // 0.29 rms; the keypoint noise's Cramer-Rao bound is 0.6-1.2 ms per jump, 0.87 rms), so
 // 1.63 ms per pair, 96 ppm of drift at one standard deviation.
+// Real SLOPER4D captures run for minutes with their jumps at both ends, and the drift error falls
+// as one over the span. At 60 s (`--headless synth --seconds 60 --seed N --lidar-beams 128`,
+// default offsets; apexes at 1.10, 2.15, 58.10, 59.15 s), measured 2026-12-13 at 6732515 with
+// S4D_SYNC_SEQS, every seed meets the requirement, errors imu ms / imu ppm / video ms / video ppm:
+//   1: -0.62 / 10.3 / -0.51 / -0.3 (4)   2: -0.45 / 26.6 / 0.29 / 9.9 (4)
+//   3: -1.33 / 34.9 / -3.25 / 50.1 (4)   4: 0.08 / 16.4 / 1.76 / 2.4 (4)
+//   5: -0.97 / -2.7 / -2.00 / 27.2 (4)
+// S4D_SYNC_SECONDS=60 makes MeasureFiveSeeds generate 60 s captures itself (2.1 GB each).
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -88,7 +96,8 @@ SeedErrors measureFolder(const fs::path& dir) {
 // The generator's 20 s capture of `seed` with the offsets varied per seed.
 synth::SynthOptions fullOptions(std::uint64_t seed) {
   synth::SynthOptions o;  // 128 x 1024 LiDAR, 1920 x 1080 video at 30 fps
-  o.seconds = 20;
+  const char* seconds = std::getenv("S4D_SYNC_SECONDS");
+  o.seconds = seconds ? std::atof(seconds) : 20.0;
   o.seed = seed;
   o.videoOffset = 0.1 + 0.08 * seed;  // the video starts before the first crouch
   o.imuOffset = -1.0 - 0.2 * seed;
