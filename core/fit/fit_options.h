@@ -17,10 +17,16 @@ struct FitOptions {
 
   // --- Loss weights: L = L_smt + sc L_sc + pri L_pri + m2p L_m2p,
   //     L_smt = trans L_trans + orient L_orit + joints L_jts.
-  double wTrans = 0.1;           // squared second differences of the pelvis translation
-  double wOrient = 0.1;          // squared orientation change between frames
-  double wJoints = 0.1;          // squared second differences of the pelvis-relative joints
-  double wContact = 10.0;        // stable feet to the nearest scene surface (point to plane)
+  double wTrans = 0.1;   // squared second differences of the pelvis translation
+  double wOrient = 0.1;  // squared orientation change between frames
+  double wJoints = 0.1;  // squared second differences of the pelvis-relative joints
+  // Stable feet onto the local scene floor plane (point to plane). Off by default: with the
+  // windowed stable-foot marks, 1 and 10 raised G-MPJPE (11.0 -> 11.4 / 12.5 mm on seed 1)
+  // and penetration (1.9 -> 2.3 / 2.8 mm on seed 2) against no pull; the scene map's floor
+  // points sit a few mm off the true floor, and the generator's IMU barely drifts in height,
+  // so the no-slip term does the work (measured). Real captures whose IMU drifts in height
+  // may want 1.
+  double wContact = 0.0;
   double wFootSlide = 10.0;      // stable feet keep their world position between frames
   double wPrior = 1.0;           // orientation close to the IMU's
   double wPriorVelocity = 10.0;  // frame-to-frame translation close to the IMU's
@@ -54,15 +60,15 @@ struct FitOptions {
   double maxCorrespondence = 0.3;   // metres: farther nearest neighbours are ignored
 
   // --- Contact.
-  // m/s: a foot is stable when its vertices move slower, into and out of the frame, in
-  // the IMU motion (0.15 and 0.3, or a +-2 frame window, mark more planted feet but also
-  // walking ones: G-MPJPE and penetration grew on seed 1; measured).
-  double stableFootSpeed = 0.1;
-  // Frames over which that speed is measured (stable_feet.h): 1 = both frame-to-frame steps.
-  int stableFootWindow = 1;
-  // Metres: a sole whose lowest vertex is higher above the local scene plane is never
-  // stable (0 = no height test).
-  double stableFootHeight = 0.0;
+  // A sole set is stable (planted) in the IMU motion when its centroid moves slower than
+  // stableFootSpeed over stableFootWindow frames on one side of the frame (stable_feet.h)
+  // and its lowest vertex is at most stableFootHeight above the local scene plane. The
+  // IMU's joint noise moves a planted foot about 10 mm per frame, so the old frame-to-frame
+  // test (window 1, 0.1 m/s, no height) found 0-9% of the truth's planted soles; window 3 at
+  // 0.2 m/s under 6 cm finds 69-76% at precision 0.57-0.65 (16 s light seeds 1-3, measured).
+  double stableFootSpeed = 0.2;    // m/s
+  int stableFootWindow = 3;        // frames; 1 = both frame-to-frame steps under the speed
+  double stableFootHeight = 0.06;  // metres; 0 = no height test
   // Foot vertices below the local scene plane (in any frame) are pushed up to it. Off by
   // default: on the scene map's planes it lowered penetration (2.3 -> 1.2 mm) but raised
   // G-MPJPE (10.9 -> 19.0 mm) on seed 1 (measured).

@@ -54,6 +54,29 @@ double lowestHeight(const SceneIndex& scene, const VertexMatrix& verts, const st
   return lowest;
 }
 
+double lowestZ(const VertexMatrix& verts, const std::vector<int>& ids) {
+  double z = std::numeric_limits<double>::infinity();
+  for (const int i : ids) z = std::min(z, verts(i, 2));
+  return z;
+}
+
+// Without a scene: each sole's height above the lowest it gets within about a second (a
+// foot at a jump's apex moves slowly, but far above where it stood).
+std::vector<std::array<double, 4>> heightsAboveLocalLowest(
+    const std::vector<std::array<double, 4>>& z) {
+  constexpr int kReach = 20;  // frames each side
+  const int n = static_cast<int>(z.size());
+  std::vector<std::array<double, 4>> out(n);
+  for (int i = 0; i < n; ++i)
+    for (int s = 0; s < 4; ++s) {
+      double low = z[i][s];
+      for (int j = std::max(0, i - kReach); j <= std::min(n - 1, i + kReach); ++j)
+        low = std::min(low, z[j][s]);
+      out[i][s] = z[i][s] - low;
+    }
+  return out;
+}
+
 }  // namespace
 
 BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
@@ -80,7 +103,8 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
   SoleTrack soles;
   soles.times.resize(hi - lo + 1);
   soles.centres.resize(hi - lo + 1);
-  const bool heights = options.stableFootHeight > 0 && input.scene && input.scene->size() > 0;
+  const bool heights = options.stableFootHeight > 0;
+  const bool sceneHeights = heights && input.scene && input.scene->size() > 0;
   if (heights) soles.heights.resize(hi - lo + 1);
   LidarSamplingOptions sampling;
   sampling.azimuthResolution = sampling.elevationResolution = options.sampleResolution;
@@ -91,9 +115,11 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
     soles.times[i - lo] = f.time;
     for (int s = 0; s < 4; ++s) {
       soles.centres[i - lo][s] = centroid(body.vertices, sets[s]);
-      if (heights)
+      if (sceneHeights)
         soles.heights[i - lo][s] =
             lowestHeight(*input.scene, body.vertices, sets[s], options.contactRadius);
+      else if (heights)
+        soles.heights[i - lo][s] = lowestZ(body.vertices, sets[s]);
     }
     if (i < first || i > last) continue;
     FrameGeometry& fg = g.frames[i - first];
@@ -133,6 +159,7 @@ BodyGeometry computeBodyGeometry(const FitInput& input, int first, int last,
   rule.speed = options.stableFootSpeed;
   rule.window = window;
   rule.maxHeight = heights ? options.stableFootHeight : 0.0;
+  if (heights && !sceneHeights) soles.heights = heightsAboveLocalLowest(soles.heights);
   const auto planted = plantedSoles(soles, first - lo, last - lo, rule);
   for (int i = first; i <= last; ++i) g.frames[i - first].footStable = planted[i - first];
   return g;

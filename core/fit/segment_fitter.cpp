@@ -300,7 +300,10 @@ class RoundProblem {
           functor->touches.push_back({fg.footOffsets[s][k], plane->point, plane->normal,
                                       fg.footJoints[s][k], true, hingeWeight});
       }
-      if (best < 0 || !fg.footStable[s] || !contact) continue;
+      // A stable sole rests on a floor: near a step's edge the local plane may be the
+      // riser's, and pulling onto it sinks the foot (measured on the stairs).
+      if (best < 0 || !fg.footStable[s] || !contact || bestPlane->normal.z() <= kFloorNormalZ)
+        continue;
       functor->touches.push_back({fg.footOffsets[s][best], bestPlane->point, bestPlane->normal,
                                   fg.footJoints[s][best], false, 1.0});
     }

@@ -25,7 +25,9 @@ TEST(FitOptions, DefaultsAreValid) {
   FitOptions o;
   EXPECT_NO_THROW(o.check());
   EXPECT_EQ(o.segmentFrames, 100);
-  EXPECT_DOUBLE_EQ(o.stableFootSpeed, 0.1);
+  EXPECT_DOUBLE_EQ(o.stableFootSpeed, 0.2);
+  EXPECT_EQ(o.stableFootWindow, 3);
+  EXPECT_DOUBLE_EQ(o.stableFootHeight, 0.06);
   EXPECT_DOUBLE_EQ(o.wPenetration, 0.0);
 }
 
@@ -35,6 +37,9 @@ TEST(FitOptions, CheckRefusesBadValues) {
   EXPECT_THROW(o.check(), InvalidArgument);
   o = {};
   o.overlapFrames = o.segmentFrames;
+  EXPECT_THROW(o.check(), InvalidArgument);
+  o = {};
+  o.stableFootWindow = 0;
   EXPECT_THROW(o.check(), InvalidArgument);
   o = {};
   o.wContact = -1;

@@ -130,6 +130,11 @@ class GeneratedFit : public ::testing::Test {
     dir_ = nullptr;
   }
   static const fs::path& seq() { return dir_->path(); }
+  // The fit and the ICP baseline of the 120 frames, once per test binary (the slow part).
+  static const Figures& figures() {
+    static const Figures f = measure(seq(), testOptions());
+    return f;
+  }
   static test::TempDir* dir_;
 };
 test::TempDir* GeneratedFit::dir_ = nullptr;
@@ -147,7 +152,7 @@ TEST_F(GeneratedFit, LoaderReadsLabelsAndSceneMap) {
 }
 
 TEST_F(GeneratedFit, JointFitHalvesImuErrorAndBeatsIcp) {
-  const Figures f = measure(seq(), testOptions());
+  const Figures& f = figures();
   EXPECT_LE(f.fit, 0.5 * f.imu);
   EXPECT_LT(f.fit, f.icp);
   // The 5 s per 100 frames budget is measured by bench_fit, never asserted here (timings in
@@ -156,18 +161,19 @@ TEST_F(GeneratedFit, JointFitHalvesImuErrorAndBeatsIcp) {
 }
 
 // The contact-based metrics read about zero on the true motion and see the IMU's foot
-// jitter; the fit stays within them. The fit does not reduce skating here: the IMU's
-// joint noise moves its planted feet about 0.2 m/s, so few are marked stable (see the
-// options' stableFootSpeed note).
-TEST_F(GeneratedFit, FootMetricsReadTheTruthNearZeroAndBoundTheFit) {
-  const Figures f = measure(seq(), testOptions());
+// jitter (about 0.2 m/s on planted soles); the fit's no-slip term on the feet marked stable
+// over a window (stable_feet.h) cuts that skating and the fit sinks no foot deeper than the
+// IMU motion does.
+TEST_F(GeneratedFit, FitReducesFootSkatingAndPenetration) {
+  const Figures& f = figures();
   ASSERT_GT(f.truthFeet.contactPairs, 50);
   EXPECT_LT(f.truthFeet.skatingSpeed, 0.05);
   EXPECT_EQ(f.truthFeet.slidingFraction, 0.0);
   EXPECT_LT(f.truthFeet.penetrationMean, 0.001);
   EXPECT_GT(f.imuFeet.skatingSpeed, 3 * f.truthFeet.skatingSpeed);
-  EXPECT_LT(f.fitFeet.skatingSpeed, 1.2 * f.imuFeet.skatingSpeed);
-  EXPECT_LT(f.fitFeet.penetrationMean, 0.005);
+  EXPECT_LT(f.fitFeet.skatingSpeed, 0.5 * f.imuFeet.skatingSpeed);
+  EXPECT_LT(f.fitFeet.slidingFraction, 0.5 * f.imuFeet.slidingFraction);
+  EXPECT_LT(f.fitFeet.penetrationMean, 0.75 * f.imuFeet.penetrationMean);
   EXPECT_LT(f.fitFeet.penetrationMax, 0.05);
 }
 

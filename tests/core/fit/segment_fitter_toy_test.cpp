@@ -180,5 +180,42 @@ TEST(SegmentFitterToy, PenetrationHingeLiftsSunkFeet) {
   EXPECT_NEAR(meanLowest(fitSegment(in, 0, 11, o, job)), 0.0, 0.005);
 }
 
+// The no-slip term: a standing body whose IMU translation slides at 0.1 m/s (the feet slide
+// with it, 5 mm per frame: under the 0.2 m/s stable test over 3 frames) and no human points.
+// Without the term the fit follows the IMU's slide (its velocity prior); with it the planted
+// feet, and so the body, stay put.
+TEST(SegmentFitterToy, NoSlipTermStopsASlidingPlantedFoot) {
+  FitInput in = walkingInput(20, 0.0, 0.05);
+  for (int i = 0; i < 20; ++i) {
+    in.frames[i].imuTrans.x() = 0.1 * in.frames[i].time;
+    in.frames[i].humanPoints.clear();
+  }
+  const FootVertexSets feet = findFootVertices(*in.model);
+  const ShapedBody shaped = shapeBody(*in.model, in.betas);
+  // Mean horizontal speed (m/s) of the left heel's centroid over the segment.
+  const auto heelSpeed = [&](const FitResult& r) {
+    const auto centre = [&](std::size_t i) {
+      const BodyFrame b = evaluateFrame(*in.model, shaped, r.poses[i], r.trans[i], true);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const int v : feet.leftHeel) c += b.vertices.row(v).transpose();
+      return Eigen::Vector3d(c / double(feet.leftHeel.size()));
+    };
+    const Eigen::Vector3d d = centre(r.size() - 1) - centre(0);
+    return std::hypot(d.x(), d.y()) / (in.frames[r.last].time - in.frames[r.first].time);
+  };
+  NullJobContext job;
+  FitOptions o = fastOptions();
+  o.poseMode = 0;
+  o.initFromPoints = 0;
+  o.stableFootWindow = 3;
+  o.stableFootSpeed = 0.2;
+  const BodyGeometry g = computeBodyGeometry(in, 0, 19, o, job);
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(g.frames[i].footStable[0]) << i;
+  o.wFootSlide = 0;
+  EXPECT_NEAR(heelSpeed(fitSegment(in, 0, 19, o, job)), 0.1, 0.01);
+  o.wFootSlide = 10;
+  EXPECT_LT(heelSpeed(fitSegment(in, 0, 19, o, job)), 0.01);
+}
+
 }  // namespace
 }  // namespace s4d::fit
