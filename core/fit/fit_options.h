@@ -71,7 +71,8 @@ struct FitOptions {
   double stableFootHeight = 0.06;  // metres; 0 = no height test
   // Foot vertices below the local scene plane (in any frame) are pushed up to it. Off by
   // default: on the scene map's planes it lowered penetration (2.3 -> 1.2 mm) but raised
-  // G-MPJPE (10.9 -> 19.0 mm) on seed 1 (measured).
+  // G-MPJPE (10.9 -> 19.0 mm) on seed 1; with the windowed marks 0.1 / 0.3 / 1 still cost
+  // G-MPJPE 11.0 -> 13.4 / 15.3 / 16.4 mm for penetration 2.5 -> 2.0 / 1.8 / 1.5 mm (measured).
   double wPenetration = 0.0;
   double contactRadius = 0.3;  // metres: scene points farther from a foot are ignored
 
