@@ -104,6 +104,26 @@ Figures measure(const fs::path& seq, const FitOptions& options) {
         name, m.skatingSpeed, 1000 * m.skatingPerFrame, 100 * m.slidingFraction, m.contactPairs,
         1000 * m.penetrationMean, 1000 * m.penetrationMax, 100 * m.penetratingFraction);
   };
+  if (std::getenv("S4D_FIT_DEPTHS")) {  // frames where the fit sinks a foot over 2 cm
+    const MeshFloor floor(readPlyMesh(seq / "ground_truth" / "scene_mesh.ply"));
+    const auto depth = [&](const SmplPose& p, const Eigen::Vector3d& t) {
+      SmplMotion one;
+      one.betas = in.betas;
+      one.poses = {p};
+      one.trans = {t};
+      one.times = {0.0};
+      return 1000 * footMetrics(*in.model, one, floor).penetrationMax;
+    };
+    for (int i = 0; i < n; ++i) {
+      const double d = depth(fit.poses[i], fit.trans[i]);
+      if (d > 20)
+        std::printf(
+            "  frame %d: fit %.0f mm deep, IMU %.0f, truth %.0f; fit - truth (%.3f %.3f %.3f) m\n",
+            i, d, depth(imuPoses[i], imuTrans[i]), depth(truth.poses[i], truth.trans[i]),
+            fit.trans[i].x() - truth.trans[i].x(), fit.trans[i].y() - truth.trans[i].y(),
+            fit.trans[i].z() - truth.trans[i].z());
+    }
+  }
   std::printf("G-MPJPE mm: IMU %.1f  fit %.1f  ICP %.1f | fit %.2f s, ICP %.2f s\n", fig.imu,
               fig.fit, fig.icp, fig.fitSeconds, fig.icpSeconds);
   feet("IMU", fig.imuFeet);
