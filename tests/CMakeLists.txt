@@ -31,6 +31,16 @@ foreach(_m IN ITEMS points calib track eval overlay detect mapping fit export mo
   endif()
 endforeach()
 
+# Generated captures shared by the test processes of one executable (support/cached_capture.h).
+add_library(s4d_testcapture STATIC support/cached_capture.cpp)
+target_link_libraries(s4d_testcapture PUBLIC s4d_synth s4d_testsupport)
+foreach(_m IN ITEMS synth sequence sync points calib track eval overlay detect mapping fit export
+                    mocap commands)
+  if(TARGET test_${_m})
+    target_link_libraries(test_${_m} PRIVATE s4d_testcapture)
+  endif()
+endforeach()
+
 # The track editor's measured quality is scored with the MOT metrics.
 target_link_libraries(test_track PRIVATE s4d_eval)
 

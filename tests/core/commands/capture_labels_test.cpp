@@ -23,6 +23,7 @@
 #include "core/sequence/sequence_layout.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::capture {
@@ -40,8 +41,7 @@ struct RawCapture {
 const RawCapture& raw() {
   static RawCapture* r = [] {
     auto* c = new RawCapture;
-    NullJobContext job;
-    c->seq = synth::generateCapture(synth::lightSynthOptions(6.0), c->dir / "seq006_raw", job)
+    c->seq = test::generateCaptureCached(synth::lightSynthOptions(6.0), c->dir / "seq006_raw")
                  .sequenceDir;
     const SequenceLayout l = discoverSequence(c->seq);
     c->truthLabels = labels::readLabels(l.labels);

@@ -17,6 +17,7 @@
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d {
@@ -31,8 +32,7 @@ fs::path generate(const fs::path& dir, std::uint64_t seed) {
   o.videoWidth = 1920;
   o.videoHeight = 1080;
   o.fps = 2;
-  NullJobContext job;
-  synth::generateCapture(o, dir, job);
+  test::generateCaptureCached(o, dir);
   return dir;
 }
 

@@ -11,6 +11,7 @@
 #include "core/npz/npz.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -29,8 +30,7 @@ TEST(CmdDetect, DetectsOnAGeneratedSequenceAndScoresAgainstTheTruth) {
   synth::SynthOptions o = synth::lightSynthOptions(6);
   o.videoWidth = 640;
   o.videoHeight = 360;
-  NullJobContext job;
-  synth::generateCapture(o, dir.path(), job);
+  test::generateCaptureCached(o, dir.path());
   std::string out, err;
   ASSERT_EQ(
       run("detect", {dir.path().string(), "--stride", "3", "--scale", "1.5", "--json"}, out, err),

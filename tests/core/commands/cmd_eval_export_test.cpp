@@ -13,6 +13,7 @@
 #include "core/commands/command.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -145,8 +146,7 @@ const std::filesystem::path& sequence() {
   if (!dir) {
     dir = std::make_unique<test::TempDir>("cmdevalseq");
     seq = dir->path() / "seq001_synth";
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), seq, job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), seq);
   }
   return seq;
 }
@@ -178,8 +178,7 @@ TEST(CmdEval, GlamrEstimateIsTheGhpeBenchmark) {
   // 203 LiDAR frames as the GLAMR result has, and a performer who walks (the 6 s sequence
   // only jumps in place: its pelvis path is a line and Sim(3) is undefined).
   test::TempDir dir("cmdglamr");
-  NullJobContext job;
-  synth::generateCapture(synth::lightSynthOptions(10.15), dir / "seq002_walk", job);
+  test::generateCaptureCached(synth::lightSynthOptions(10.15), dir / "seq002_walk");
   const auto glamr = test::sharedTestData() / "smpl" / "glamr_running_seed1.pkl";
   const auto j =
       runJson("eval", {(dir / "seq002_walk").string(), "--estimate", "glamr:" + glamr.string()});

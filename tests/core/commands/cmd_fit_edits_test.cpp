@@ -18,6 +18,7 @@
 #include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -29,8 +30,7 @@ class CmdFitProject : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("cmdfitedits");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path() / "seq", job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path() / "seq");
   }
   static void TearDownTestSuite() { delete dir_; }
   static test::TempDir* dir_;

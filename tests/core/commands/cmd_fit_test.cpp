@@ -15,6 +15,7 @@
 #include "core/project/undo_stack.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -30,8 +31,7 @@ class CmdFit : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("cmdfit");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path() / "seq", job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path() / "seq");
   }
   static void TearDownTestSuite() {
     delete dir_;

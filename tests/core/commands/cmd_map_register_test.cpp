@@ -13,6 +13,7 @@
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::cli {
@@ -23,8 +24,7 @@ namespace fs = std::filesystem;
 const fs::path& sequence() {
   static test::TempDir dir("cmd_map");
   static const bool made = [] {
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir.path() / "seq001_synth", job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir.path() / "seq001_synth");
     return true;
   }();
   (void)made;

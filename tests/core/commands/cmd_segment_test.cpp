@@ -15,6 +15,7 @@
 #include "core/project/project_store.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -27,8 +28,7 @@ int run(const std::vector<std::string>& args, std::string& out, std::string& err
 
 TEST(CmdSegment, SegmentsAGeneratedSequenceAndScoresIt) {
   test::TempDir dir("cmdsegment");
-  NullJobContext job;
-  synth::generateCapture(synth::lightSynthOptions(6), dir / "seq", job);
+  test::generateCaptureCached(synth::lightSynthOptions(6), dir / "seq");
   std::string out, err;
   ASSERT_EQ(run({(dir / "seq").string(), "--json", "--worst", "2"}, out, err), kExitOk) << err;
   const auto j = nlohmann::json::parse(out);

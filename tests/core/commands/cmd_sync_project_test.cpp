@@ -10,6 +10,7 @@
 #include "core/project/undo_stack.h"
 #include "core/sync/sync_session.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -30,8 +31,7 @@ TEST(CmdSync, HeadlessSyncStoresOneUndoStepAndReadsManualPeaksBack) {
   o.lidarBeams = 128;
   o.videoOffset = 0.34;
   o.imuOffset = -1.6;
-  NullJobContext job;
-  synth::generateCapture(o, dir.path(), job);
+  test::generateCaptureCached(o, dir.path());
   const auto project = dir.path() / "sync.s4dproj";
   std::string out;
   ASSERT_EQ(runSync({dir.path().string(), "--auto", "--project", project.string(), "--json"}, out),

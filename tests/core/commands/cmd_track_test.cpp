@@ -13,6 +13,7 @@
 #include "core/formats/mot_text.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -26,8 +27,7 @@ int run(const std::string& name, const std::vector<std::string>& args, std::stri
 
 TEST(CmdTrack, TracksAGeneratedSequenceAgainstItsTruth) {
   test::TempDir dir("cmdtrack");
-  NullJobContext job;
-  synth::generateCapture(synth::lightSynthOptions(6), dir / "seq", job);
+  test::generateCaptureCached(synth::lightSynthOptions(6), dir / "seq");
   std::string out, err;
   ASSERT_EQ(
       run("track", {(dir / "seq").string(), "--json", "--out", (dir / "t.txt").string()}, out, err),
@@ -112,7 +112,7 @@ TEST(CmdTrack, DISABLED_MeasureOnLongerSequences) {
     NullJobContext job;
     synth::SynthOptions o = synth::lightSynthOptions(30);
     o.seed = seed;
-    synth::generateCapture(o, dir / "seq", job);
+    test::generateCaptureCached(o, dir / "seq");
     std::string out, err;
     ASSERT_EQ(run("track", {(dir / "seq").string(), "--json"}, out, err), kExitOk) << err;
     const auto j = nlohmann::json::parse(out);

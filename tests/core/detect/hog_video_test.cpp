@@ -14,6 +14,7 @@
 #include "core/npz/npz.h"
 #include "core/synth/generator.h"
 #include "core/video/video_reader.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::detect {
@@ -166,8 +167,7 @@ class HogSynthetic : public ::testing::Test {
     synth::SynthOptions o = synth::lightSynthOptions(6);
     o.videoWidth = 960;
     o.videoHeight = 540;
-    NullJobContext job;
-    synth::generateCapture(o, dir_->path(), job);
+    test::generateCaptureCached(o, dir_->path());
     seq_ = dir_->path();
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -210,8 +210,7 @@ TEST_F(HogSynthetic, FindsThePerformerAgainstTheTrueBoxes) {
 // window; upscaling the frames makes it detectable.
 TEST(HogLightSynthetic, ThePerformerNeedsUpscalingAtTheLightResolution) {
   test::TempDir dir("detect_light");
-  NullJobContext job;
-  synth::generateCapture(synth::lightSynthOptions(6), dir.path(), job);
+  test::generateCaptureCached(synth::lightSynthOptions(6), dir.path());
   const NpyArray boxes = NpzReader(dir / "ground_truth/video_truth.npz").read("boxes");
   const std::vector<double> b = boxes.toDoubles();
   std::vector<std::vector<Box2d>> truth(boxes.dim(0));

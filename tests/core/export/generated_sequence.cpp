@@ -5,6 +5,7 @@
 #include "core/body/procedural_body.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::test {
@@ -15,8 +16,7 @@ const std::filesystem::path& generatedSequence() {
   if (!dir) {
     dir = std::make_unique<TempDir>("export-seq");
     seq = dir->path() / "seq001_synth";
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), seq, job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), seq);
   }
   return seq;
 }
@@ -27,8 +27,7 @@ const std::filesystem::path& walkingSequence() {
   if (!dir) {
     dir = std::make_unique<TempDir>("export-walk");
     seq = dir->path() / "seq002_walk";
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(10.15), seq, job);
+    test::generateCaptureCached(synth::lightSynthOptions(10.15), seq);
   }
   return seq;
 }

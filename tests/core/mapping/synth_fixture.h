@@ -5,6 +5,7 @@
 
 #include "core/base/job.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::mapping::test {
@@ -12,8 +13,7 @@ namespace s4d::mapping::test {
 inline const std::filesystem::path& lightSequence() {
   static s4d::test::TempDir dir("mapping_seq");
   static const bool generated = [] {
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(10), dir.path(), job);
+    s4d::test::generateCaptureCached(synth::lightSynthOptions(10), dir.path());
     return true;
   }();
   (void)generated;

@@ -14,6 +14,7 @@
 #include "core/mocap/bvh_to_smpl.h"
 #include "core/npz/npz.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::mocap {
@@ -31,8 +32,7 @@ class GeneratedBvh : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("mocap_synth");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path(), job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path());
   }
   static void TearDownTestSuite() { delete dir_; }
   static fs::path mocapFile(const std::string& ext) {

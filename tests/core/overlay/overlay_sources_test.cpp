@@ -12,6 +12,7 @@
 #include "core/formats/trajectory_io.h"
 #include "core/overlay/overlay_sources.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::overlay {
@@ -22,8 +23,7 @@ class OverlaySources : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("overlay");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path(), job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path());
   }
   static void TearDownTestSuite() {
     delete dir_;

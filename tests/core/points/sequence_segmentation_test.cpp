@@ -17,6 +17,7 @@
 #include "core/points/human_points_metrics.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::points {
@@ -32,8 +33,8 @@ struct Capture {
 };
 
 Capture segmentCapture(const synth::SynthOptions& o, const fs::path& dir) {
+  test::generateCaptureCached(o, dir);
   NullJobContext job;
-  synth::generateCapture(o, dir, job);
   Capture c;
   c.dir = dir;
   const LidarFrameFolder folder(dir / "lidar_data" / "lidar_frames_rot");

@@ -8,6 +8,7 @@
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 using namespace s4d;
@@ -30,8 +31,7 @@ TEST(Sequence, GeneratedSequenceOpensWithEveryStream) {
   o.lidarColumns = 128;
   o.videoWidth = 160;
   o.videoHeight = 90;
-  NullJobContext job;
-  const auto summary = synth::generateCapture(o, dir / "seq001_synth", job);
+  const auto summary = test::generateCaptureCached(o, dir / "seq001_synth");
   const auto seq = Sequence::open(summary.sequenceDir);
   EXPECT_EQ(seq->name(), "seq001_synth");
   ASSERT_EQ(seq->lidarFrameCount(), static_cast<std::size_t>(summary.lidarFrames));

@@ -12,6 +12,7 @@
 #include "core/formats/mot_text.h"
 #include "core/sync/sequence_sync.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::sync {
@@ -27,8 +28,7 @@ class FrameDrop : public ::testing::Test {
     o.lidarBeams = 128;
     o.videoOffset = 0.18;
     o.imuOffset = -1.2;
-    NullJobContext job;
-    synth::generateCapture(o, dir_->path(), job);
+    test::generateCaptureCached(o, dir_->path());
     std::ifstream f(dir_->path() / "ground_truth" / "sync.json");
     truth_ = new nlohmann::json(nlohmann::json::parse(f));
   }

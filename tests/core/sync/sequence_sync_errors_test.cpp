@@ -10,6 +10,7 @@
 #include "core/npz/npz.h"
 #include "core/sync/sequence_sync.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::sync {
@@ -20,8 +21,7 @@ class SequenceSyncErrors : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("syncerr");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path(), job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path());
   }
   static void TearDownTestSuite() {
     delete dir_;

@@ -14,6 +14,7 @@
 #include "core/pointcloud/pcd.h"
 #include "core/synth/generator.h"
 #include "core/synth/scanner_rig.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::synth {
@@ -24,8 +25,7 @@ class SynthCapture : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("synth");
-    NullJobContext job;
-    summary_ = generateCapture(lightSynthOptions(6.0), dir_->path() / "seq", job);
+    summary_ = test::generateCaptureCached(lightSynthOptions(6.0), dir_->path() / "seq");
   }
   static void TearDownTestSuite() {
     delete dir_;

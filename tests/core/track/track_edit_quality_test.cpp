@@ -25,6 +25,7 @@
 #include "core/track/project_tracks.h"
 #include "core/track/track_commands.h"
 #include "core/track/tracker.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d {
@@ -171,7 +172,7 @@ TEST(TrackEditQuality, JoinSuggestionsTakeThePerformerToZeroIdSwitches) {
     NullJobContext job;
     synth::SynthOptions o = synth::lightSynthOptions(12);
     o.seed = seed;
-    synth::generateCapture(o, dir / "seq", job);
+    test::generateCaptureCached(o, dir / "seq");
     const std::filesystem::path seq = dir / "seq";
     const std::vector<std::string> labels = readTruthLabels(seq / "ground_truth" / "tracks.json");
     // The COCO detections (the tracker's input) and the MOT file (a detector + tracker output
