@@ -76,4 +76,17 @@ void ActionRegistry::loadUserShortcuts() {
   settings.endGroup();
 }
 
+QStringList ActionRegistry::dropMenuMnemonicShortcuts() {
+  QStringList changed;
+  for (QAction* a : actions_) {
+    if (menuForMnemonic(a->shortcut()).isEmpty()) continue;
+    a->setShortcut({});
+    const QKeySequence fallback = defaultShortcut(a->objectName());
+    if (!actionForShortcut(fallback) && menuForMnemonic(fallback).isEmpty())
+      a->setShortcut(fallback);
+    changed << a->objectName();
+  }
+  return changed;
+}
+
 }  // namespace s4d::app

@@ -7,6 +7,7 @@
 #include <QKeySequence>
 #include <QObject>
 #include <QString>
+#include <QStringList>
 #include <vector>
 
 namespace s4d::app {
@@ -29,6 +30,10 @@ class ActionRegistry : public QObject {
   // The menu-bar menu whose mnemonic (Alt+letter) this shortcut is, if any.
   QString menuForMnemonic(const QKeySequence& shortcut) const;
   void loadUserShortcuts();
+  // Once every menu exists: a stored shortcut that became a menu's mnemonic (loaded while that
+  // menu was not yet built) goes back to its default, or to none if that clashes too. Returns
+  // the ids of the actions changed.
+  QStringList dropMenuMnemonicShortcuts();
 
  private:
   QWidget* owner_;

@@ -29,6 +29,7 @@
 #include "app/window/shortcuts_dialog.h"
 #include "app/window/sync_controller.h"
 #include "app/window/track_edit_controller.h"
+#include "core/base/log.h"
 #include "core/base/version.h"
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
@@ -102,6 +103,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
                                  .arg(c.blue()),
                              2000);
   });
+  // The controllers above loaded the user's keys before every menu existed.
+  for (const QString& id : actions_->dropMenuMnemonicShortcuts())
+    log::warning("shortcut of ", id.toStdString(), " opens a menu: back to its default");
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
   restoreState(settings.value("window/state").toByteArray());

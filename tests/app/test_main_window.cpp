@@ -7,7 +7,9 @@
 #include <QDockWidget>
 #include <QLabel>
 #include <QMap>
+#include <QMenuBar>
 #include <QMessageBox>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -168,7 +170,7 @@ class MainWindowTest : public QObject {
     for (QAction* a : w.actions()->actions())
       for (const QKeySequence& key : a->shortcuts()) {
         QVERIFY2(!owner.contains(key), qPrintable(key.toString() + " is the shortcut of both " +
-                                                   owner.value(key) + " and " + a->objectName()));
+                                                  owner.value(key) + " and " + a->objectName()));
         owner.insert(key, a->objectName());
         QVERIFY2(w.actions()->menuForMnemonic(key).isEmpty(),
                  qPrintable(a->objectName() + "'s " + key.toString() + " opens the " +
@@ -178,6 +180,26 @@ class MainWindowTest : public QObject {
     const QString problem = w.actions()->setShortcut("play.next", QKeySequence("Alt+J"));
     QVERIFY2(problem.contains("Jobs menu"), qPrintable(problem));
     QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_F));
+  }
+
+  // A key stored before a menu took its mnemonic (or edited by hand) is loaded while the
+  // controllers build their menus one by one: once the window is built it must not hold.
+  void aStoredShortcutThatOpensAMenuIsDroppedOnceTheMenusExist() {
+    QStringList mnemonics;
+    {
+      app::MainWindow w;
+      for (const QMenuBar* bar : w.findChildren<QMenuBar*>())
+        for (const QAction* menu : bar->actions())
+          if (const QKeySequence k = QKeySequence::mnemonic(menu->text()); !k.isEmpty())
+            mnemonics << k.toString(QKeySequence::PortableText);
+    }
+    QVERIFY(mnemonics.size() >= 8);
+    for (const QString& key : mnemonics) {
+      QSettings().setValue("shortcuts/play.next", key);
+      app::MainWindow w;
+      QCOMPARE(w.actions()->action("play.next")->shortcut(), QKeySequence(Qt::Key_F));
+    }
+    QSettings().remove("shortcuts/play.next");
   }
 
   void badFolderGivesAClearError() {
