@@ -17,6 +17,7 @@
 #include "core/npz/npz.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::fit {
@@ -121,8 +122,7 @@ TEST(CameraRefinement, CocoMapAndOptions) {
 const Truth& generatedTruth() {
   static const test::TempDir dir("camrefine");
   static const Truth t = [] {
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir.path() / "seq", job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir.path() / "seq");
     return loadTruth(dir.path() / "seq");
   }();
   return t;

@@ -14,6 +14,7 @@
 #include "core/npz/npz.h"
 #include "core/synth/generator.h"
 #include "fit_test_helpers.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::fit {
@@ -90,8 +91,8 @@ class DemoTailFit : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("fittail");
+    test::generateCaptureCached(synth::lightSynthOptions(16), dir_->path());
     NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(16), dir_->path(), job);
     input_ = new FitInput(loadFitInput(dir_->path(), {}, job));
     truth_ = new SmplMotion(readTruth(dir_->path()));
     truth_->betas = input_->betas;

@@ -9,6 +9,7 @@
 #include "core/base/file_util.h"
 #include "core/fit/fit_point_edits.h"
 #include "core/synth/generator.h"
+#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::fit {
@@ -19,8 +20,8 @@ class PointEdits : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("fitedits");
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path() / "seq");
     NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path() / "seq", job);
     input_ = new FitInput(loadFitInput(dir_->path() / "seq", {}, job));
     truth_ = new nlohmann::json(
         nlohmann::json::parse(readFileText(dir_->path() / "seq/ground_truth/human_points.json")));
