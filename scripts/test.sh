@@ -7,7 +7,7 @@
 #                 longer runs on demand: scripts/fuzz.sh 300
 # One more stage runs as CI's separate step after this command (.ci/run), so that this command
 # stays within its 40-minute budget on 2 cores:
-#      sanitize   AddressSanitizer + UBSan (-O2 -g) in build-asan/: the tests of every parser,
+#      sanitize   AddressSanitizer + UBSan (-O2 -g1) in build-asan/: the tests of every parser,
 #                 of the project store and the SIGKILL test; S4D_ASAN_ALL=1 runs the whole core
 #                 suite there instead. Run it here with S4D_STAGES="sanitize".
 # S4D_STAGES="build tests" picks the stages (default "setup build tests fuzz");
@@ -31,9 +31,10 @@ stage_tests() {
 # Inside run_stage's `if !`, bash ignores set -e, so every step below says `|| return 1`.
 stage_sanitize() {
   # Configured every time (a no-op when nothing changed) so that a changed flag reaches an
-  # existing build-asan. -O2 keeps the generator-heavy tests affordable; asserts stay on.
+  # existing build-asan. -O2 keeps the generator-heavy tests affordable; asserts stay on; -g1
+  # (line tables) is all a sanitizer stack needs and keeps the compile and link lean.
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g" \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1" \
     -DS4D_SANITIZE=ON -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
     >/tmp/sloper4d-asan-configure.log 2>&1 || { cat /tmp/sloper4d-asan-configure.log >&2; return 1; }
   # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
