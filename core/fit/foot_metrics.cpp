@@ -39,12 +39,14 @@ std::vector<FrameFeet> measureFeet(const BodyModel& model, const SmplMotion& mot
                        for (const int id : *sets[s]) {
                          const Eigen::Vector3d p = v.row(id).transpose();
                          sole.centroid += p;
-                         const auto z = floor.at(p);
-                         if (!z) continue;
-                         const double h = p.z() - *z;
-                         f.measured = true;
-                         sole.lowest = std::min(sole.lowest, h);
-                         f.depth = std::max(f.depth, -h);
+                         if (const auto z = floor.at(p)) {
+                           sole.lowest = std::min(sole.lowest, p.z() - *z);
+                           f.measured = true;
+                         }
+                         if (const auto d = floor.depth(p)) {
+                           f.depth = std::max(f.depth, *d);
+                           f.measured = true;
+                         }
                        }
                        if (!sets[s]->empty()) sole.centroid /= double(sets[s]->size());
                      }

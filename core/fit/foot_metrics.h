@@ -9,7 +9,8 @@
 //    frames and its centroid moves horizontally slower than stillSpeed;
 //  - skating: the mean horizontal speed of the measured motion's sole centroid over those
 //    contact pairs, and the share of them sliding faster than slideSpeed;
-//  - penetration: per frame the deepest foot vertex below the surface (0 when none is),
+//  - penetration: per frame the deepest foot vertex inside the scene's solid (0 when none
+//    is; FloorHeight::depth: to the nearest surface on a mesh, straight down on the map),
 //    averaged over frames; the worst frame; the share of frames deeper than
 //    penetrationDepth.
 

@@ -1,10 +1,13 @@
 // Closed-form cases of the contact-based foot metrics: a planted foot does not skate, a
 // planted foot sliding at a known speed skates at that speed, a foot 3 cm under a flat
 // floor penetrates 3 cm, a swinging foot is not in contact, a riser beside a standing foot
-// is not a penetration.
+// is not a penetration; a foot in a riser is as deep as it is into the riser, not below the
+// step's top.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/base/error.h"
 #include "core/body/body_parts.h"
@@ -18,6 +21,18 @@ namespace {
 
 using testing::proceduralModel;
 using testing::uprightPose;
+
+// Largest x of any foot vertex of the upright body at trans (0, 0, 0) (its toes' front).
+double frontFootX() {
+  const BodyModel& model = *proceduralModel();
+  const BodyFrame b =
+      evaluateFrame(model, shapeBody(model, {}), uprightPose(), Eigen::Vector3d::Zero(), true);
+  const FootVertexSets feet = findFootVertices(model);
+  double x = -std::numeric_limits<double>::infinity();
+  for (const auto* set : {&feet.leftHeel, &feet.leftToe, &feet.rightHeel, &feet.rightToe})
+    for (const int v : *set) x = std::max(x, double(b.vertices(v, 0)));
+  return x;
+}
 
 // Height of the lowest foot vertex of the upright body at trans (0, 0, 0).
 double lowestFootZ() {
@@ -190,6 +205,87 @@ TEST(FootMetrics, OnAMeshFloorAFootSunkIntoATreadPenetratesByItsDepth) {
   EXPECT_NEAR(f.penetrationMean, 0.03, 1e-6);
   EXPECT_EQ(f.penetratingFraction, 1.0);
   EXPECT_EQ(f.contactPairs, 5 * 4);
+}
+
+// The old metric (straight down from the floor at(p)), for comparison.
+class VerticalDepth : public FloorHeight {
+ public:
+  explicit VerticalDepth(const FloorHeight& f) : f_(f) {}
+  std::optional<double> at(const Eigen::Vector3d& p) const override { return f_.at(p); }
+
+ private:
+  const FloorHeight& f_;
+};
+
+TEST(MeshFloor, DepthIsToTheNearestBareSurfaceOfTheSolid) {
+  const MeshFloor floor(stairsMesh());
+  const VerticalDepth vertical(floor);
+  const auto depth = [&](double x, double y, double z) { return floor.depth({x, y, z}); };
+  EXPECT_NEAR(*depth(0.1, 0.2, -0.01), 0.01, 1e-6);  // 1 cm under the ground
+  EXPECT_EQ(*depth(0.1, 0.2, 0.01), 0.0);            // above it
+  // Beside the first riser, below the tread's height: outside the step.
+  EXPECT_EQ(*depth(0.98, 0.2, 0.10), 0.0);
+  // 5 mm into the riser, 7 cm below the tread: 5 mm deep (straight down read 7 cm).
+  EXPECT_NEAR(*depth(1.005, 0.2, 0.10), 0.005, 1e-6);
+  EXPECT_NEAR(*vertical.depth({1.005, 0.2, 0.10}), 0.07, 1e-6);
+  EXPECT_NEAR(*depth(1.5, 0.2, 0.30), 0.04, 1e-6);  // 4 cm under the second tread
+  // 2 cm into the second riser and 1 cm below the first tread: the faces there are inner
+  // (the first tread runs on under the second step), the nearest bare point is the corner.
+  EXPECT_NEAR(*depth(1.32, 0.2, 0.16), std::hypot(0.02, 0.01), 1e-6);
+  // Inside both steps 5 cm above the ground (whose top and the steps' bottoms are inner):
+  // the nearest bare surface is the corner at the second riser's foot, (1.3, 0.17), nearer
+  // than the ground slab's underside (25 cm).
+  EXPECT_NEAR(*depth(1.45, 0.2, 0.05), std::hypot(0.15, 0.12), 1e-6);
+  EXPECT_TRUE(floor.inside({0.1, 0.2, -0.1}));
+  EXPECT_FALSE(floor.inside({0.1, 0.2, 0.1}));
+  EXPECT_TRUE(floor.inside({1.5, 0.2, 0.2}));
+  EXPECT_FALSE(floor.inside({1.5, 0.2, 0.35}));
+  EXPECT_FALSE(depth(5.0, 0.0, 0.0));  // off the mesh
+  EXPECT_FALSE(depth(0.0, 0.0, std::nan("")));
+}
+
+TEST(MeshFloor, DeeperThanTheSearchReadsTheSearchRadius) {
+  TriangleMesh m;
+  addBox(m, {-3, -3, -2}, {3, 3, 0});
+  MeshFloorOptions o;
+  o.maxDepth = 0.25;
+  const MeshFloor floor(m, o);
+  EXPECT_NEAR(*floor.depth({0, 0, -0.2}), 0.2, 1e-6);
+  EXPECT_EQ(*floor.depth({0, 0, -1.0}), 0.25);
+  o.maxDepth = 0;
+  EXPECT_THROW(MeshFloor(m, o), InvalidArgument);
+}
+
+// The upright body's soles against a step whose riser stands just beyond its toes, or 5 mm
+// behind their front, with the feet 2 cm above the ground.
+TEST(FootMetrics, ARiserBesideTheToesIsNoPenetrationAndToesInItAreAsDeepAsTheyGoIn) {
+  const auto withStep = [](double riserX) {
+    TriangleMesh m;
+    addBox(m, {-3, -3, -0.2f}, {3, 3, 0});
+    addBox(m, {float(riserX), -1, 0}, {2.5f, 1, 0.17f});
+    return m;
+  };
+  const SmplMotion still = motion(4, 0.0, 0.02);
+  const double front = frontFootX();
+  const FootMetrics beside =
+      footMetrics(*proceduralModel(), still, MeshFloor(withStep(front + 0.01)));
+  EXPECT_EQ(beside.penetrationMax, 0.0);
+  EXPECT_EQ(beside.framesMeasured, 4);
+  const MeshFloor into(withStep(front - 0.005));
+  const FootMetrics in = footMetrics(*proceduralModel(), still, into);
+  EXPECT_NEAR(in.penetrationMax, 0.005, 1e-4);  // float vertices
+  EXPECT_NEAR(in.penetrationMean, 0.005, 1e-4);
+  // Straight down from the tread it read about 15 cm.
+  EXPECT_GT(footMetrics(*proceduralModel(), still, VerticalDepth(into)).penetrationMax, 0.1);
+}
+
+TEST(FootMetrics, OnAMeshFloorASoleOneCentimetreUnderTheGroundReadsTenMillimetres) {
+  TriangleMesh m;
+  addBox(m, {-3, -3, -0.2f}, {3, 3, 0});
+  const FootMetrics f = footMetrics(*proceduralModel(), motion(5, 0.0, -0.01), MeshFloor(m));
+  EXPECT_NEAR(f.penetrationMean, 0.010, 1e-6);
+  EXPECT_NEAR(f.penetrationMax, 0.010, 1e-6);
+  EXPECT_EQ(f.penetratingFraction, 0.0);  // under the 2 cm of a penetrating frame
 }
 
 }  // namespace

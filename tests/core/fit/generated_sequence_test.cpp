@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "cached_capture.h"
 #include "core/base/error.h"
 #include "core/body/body_parts.h"
 #include "core/body/lbs.h"
@@ -52,6 +53,17 @@ SmplMotion motionOf(const FitInput& in, const std::vector<SmplPose>& poses,
   return m;
 }
 
+// The penetration metric before the solid-aware depth: straight down from the floor at(p)
+// (FloorHeight's default depth), printed beside the new one for comparison.
+class VerticalDepth : public FloorHeight {
+ public:
+  explicit VerticalDepth(const FloorHeight& f) : f_(f) {}
+  std::optional<double> at(const Eigen::Vector3d& p) const override { return f_.at(p); }
+
+ private:
+  const FloorHeight& f_;
+};
+
 struct Figures {
   double imu = 0, fit = 0, icp = 0, fitSeconds = 0, icpSeconds = 0;
   FootMetrics imuFeet, fitFeet, truthFeet;
@@ -87,6 +99,13 @@ Figures measure(const fs::path& seq, const FitOptions& options) {
     fig.imuFeet = footMetrics(*in.model, motionOf(in, imuPoses, imuTrans), floor, {}, &t);
     fig.fitFeet = footMetrics(*in.model, motionOf(in, fit.poses, fit.trans), floor, {}, &t);
     fig.truthFeet = footMetrics(*in.model, t, floor, {}, &t);
+    const VerticalDepth vertical(floor);
+    const auto old = [&](const SmplMotion& m) {
+      return 1000 * footMetrics(*in.model, m, vertical, {}, &t).penetrationMean;
+    };
+    std::printf("  straight-down penetration mm (old metric): IMU %.1f fit %.1f truth %.1f\n",
+                old(motionOf(in, imuPoses, imuTrans)), old(motionOf(in, fit.poses, fit.trans)),
+                old(t));
     if (in.scene) {
       const MapFloor map(in.scene->points());
       const auto pen = [&](const SmplMotion& m) {
@@ -142,8 +161,7 @@ class GeneratedFit : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir("fitgen");
-    NullJobContext job;
-    synth::generateCapture(synth::lightSynthOptions(6), dir_->path(), job);
+    test::generateCaptureCached(synth::lightSynthOptions(6), dir_->path());
   }
   static void TearDownTestSuite() {
     delete dir_;
