@@ -55,6 +55,7 @@ const std::vector<Field>& fields() {
       S4D_INT("stable_foot_window", stableFootWindow),
       S4D_REAL("stable_foot_height", stableFootHeight),
       S4D_REAL("w_penetration", wPenetration),
+      S4D_REAL("penetration_band", penetrationBand),
       S4D_REAL("contact_radius", contactRadius),
       S4D_INT("iterations", iterations),
       S4D_INT("outer_rounds", outerRounds),

@@ -72,8 +72,15 @@ struct FitOptions {
   // Foot vertices below the local scene plane (in any frame) are pushed up to it. Off by
   // default: on the scene map's planes it lowered penetration (2.3 -> 1.2 mm) but raised
   // G-MPJPE (10.9 -> 19.0 mm) on seed 1; with the windowed marks 0.1 / 0.3 / 1 still cost
-  // G-MPJPE 11.0 -> 13.4 / 15.3 / 16.4 mm for penetration 2.5 -> 2.0 / 1.8 / 1.5 mm (measured).
+  // G-MPJPE 11.0 -> 13.4 / 15.3 / 16.4 mm for penetration 2.5 -> 2.0 / 1.8 / 1.5 mm. With the
+  // depth measured into the solid (mesh_floor.h) and the 5 cm band, 1 gives penetration
+  // 1.1 -> 0.5 / 0.8 -> 0.4 mm (IMU 0.6 / 0.7) for G-MPJPE 11.0 -> 16.4 / 10.3 -> 13.2 mm on
+  // seeds 1 / 2 (measured).
   double wPenetration = 0.0;
+  // Metres: a foot vertex deeper than this under its local plane is not pushed: the plane is
+  // then another level's (the tread above, beside a foot at a step's edge), not its floor.
+  // At w_penetration 1 it changed neither figure on seed 1 (G-MPJPE 16.4 mm either way).
+  double penetrationBand = 0.05;
   double contactRadius = 0.3;  // metres: scene points farther from a foot are ignored
 
   // --- Solver.

@@ -296,7 +296,8 @@ class RoundProblem {
         const double h = plane->signedDistance(p);
         if (h < lowest) lowest = h, best = static_cast<int>(k), bestPlane = plane;
         // Only floors hold a foot up: a riser's or wall's normal has no sign to trust.
-        if (hinge && h < kHingeMargin && plane->normal.z() > kFloorNormalZ)
+        if (hinge && h < kHingeMargin && h > -o_.penetrationBand &&
+            plane->normal.z() > kFloorNormalZ)
           functor->touches.push_back({fg.footOffsets[s][k], plane->point, plane->normal,
                                       fg.footJoints[s][k], true, hingeWeight});
       }

@@ -123,7 +123,10 @@ Figures measure(const fs::path& seq, const FitOptions& options) {
         name, m.skatingSpeed, 1000 * m.skatingPerFrame, 100 * m.slidingFraction, m.contactPairs,
         1000 * m.penetrationMean, 1000 * m.penetrationMax, 100 * m.penetratingFraction);
   };
-  if (std::getenv("S4D_FIT_DEPTHS")) {  // frames where the fit sinks a foot over 2 cm
+  // S4D_FIT_DEPTHS=MM: the frames where the fit sinks a foot deeper than MM into the scene
+  // (mesh), with the IMU's and the truth's depth, the fit's height error and the stable marks.
+  if (const char* env = std::getenv("S4D_FIT_DEPTHS")) {
+    const double threshold = std::atof(env);
     const MeshFloor floor(readPlyMesh(seq / "ground_truth" / "scene_mesh.ply"));
     const auto depth = [&](const SmplPose& p, const Eigen::Vector3d& t) {
       SmplMotion one;
@@ -133,15 +136,28 @@ Figures measure(const fs::path& seq, const FitOptions& options) {
       one.times = {0.0};
       return 1000 * footMetrics(*in.model, one, floor).penetrationMax;
     };
+    const BodyGeometry g = computeBodyGeometry(in, 0, n - 1, options, job);
+    double sumFit = 0, sumDeeper = 0, sumStable = 0, sumDz = 0;
     for (int i = 0; i < n; ++i) {
-      const double d = depth(fit.poses[i], fit.trans[i]);
-      if (d > 20)
+      const double d = depth(fit.poses[i], fit.trans[i]), di = depth(imuPoses[i], imuTrans[i]);
+      const auto& st = g.frames[i].footStable;
+      const bool stable = st[0] || st[1] || st[2] || st[3];
+      sumFit += d;
+      sumDeeper += d > di ? d - di : 0;
+      sumStable += stable ? d : 0;
+      sumDz += fit.trans[i].z() - truth.trans[i].z();
+      if (d > threshold)
         std::printf(
-            "  frame %d: fit %.0f mm deep, IMU %.0f, truth %.0f; fit - truth (%.3f %.3f %.3f) m\n",
-            i, d, depth(imuPoses[i], imuTrans[i]), depth(truth.poses[i], truth.trans[i]),
-            fit.trans[i].x() - truth.trans[i].x(), fit.trans[i].y() - truth.trans[i].y(),
-            fit.trans[i].z() - truth.trans[i].z());
+            "  frame %d: fit %.1f mm deep, IMU %.1f, truth %.1f; fit - truth (%.3f %.3f %.3f) m; "
+            "stable %d%d%d%d\n",
+            i, d, di, depth(truth.poses[i], truth.trans[i]), fit.trans[i].x() - truth.trans[i].x(),
+            fit.trans[i].y() - truth.trans[i].y(), fit.trans[i].z() - truth.trans[i].z(), st[0],
+            st[1], st[2], st[3]);
     }
+    std::printf(
+        "  depth sums: fit %.1f mm/frame, of it %.1f deeper than the IMU, %.1f on frames with a "
+        "stable sole; fit - truth z %.1f mm mean\n",
+        sumFit / n, sumDeeper / n, sumStable / n, 1000 * sumDz / n);
   }
   std::printf("G-MPJPE mm: IMU %.1f  fit %.1f  ICP %.1f | fit %.2f s, ICP %.2f s\n", fig.imu,
               fig.fit, fig.icp, fig.fitSeconds, fig.icpSeconds);
