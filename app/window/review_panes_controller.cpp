@@ -47,6 +47,10 @@ ReviewPanesController::ReviewPanesController(QMainWindow* window, ActionRegistry
   connect(panes_->timeline, &ui::TimelineWidget::visibleRangeChanged, plots_,
           &ui::PlotPanel::setTimeRange);
   connect(plots_, &ui::PlotPanel::scrubbed, pb, &ui::PlaybackController::seekTime);
+  // The playhead's overlay is a piece of its frame: the window composes once it is in.
+  view_->addFramePiece([self = QPointer<ReviewPanesController>(this)] {
+    return self && self->sequence_ && self->extras_ && self->shownSerial_ != self->requestSerial_;
+  });
 }
 
 ReviewPanesController::~ReviewPanesController() {
@@ -160,6 +164,7 @@ void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence
   acceptedFitSignature_.clear();
   trackBoxes_.reset();  // the track editor sets the new project's
   shownVideoFrame_ = shownLidarFrame_ = -1;
+  shownSerial_ = requestSerial_;  // nothing on its way until the extras are in
   panes_->video->setOverlay(nullptr);
   plots_->clear();
   if (!sequence_) return;
@@ -213,10 +218,12 @@ void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extra
         this,
         [this, out, serial] {
           if (serial != requestSerial_) return;  // the playhead moved on
+          shownSerial_ = serial;
           shownVideoFrame_ = out->videoFrame;
           shownLidarFrame_ = out->lidarFrame;
           panes_->video->setOverlay(out);
           emit overlayShown(out->videoFrame, out->lidarFrame);
+          view_->framePieceArrived();
         },
         Qt::QueuedConnection);
   });

@@ -109,6 +109,7 @@ class ReviewPanesController : public QObject {
   std::mutex pendingMutex_;
   Pending pending_;  // what the worker computes next (guarded)
   int requestSerial_ = 0;
+  int shownSerial_ = 0;  // the request whose overlay the video pane shows (or that failed)
   int shownVideoFrame_ = -1, shownLidarFrame_ = -1;
   int extrasJob_ = 0;
   std::optional<CameraIntrinsics> camera_;

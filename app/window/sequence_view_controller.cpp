@@ -3,11 +3,12 @@
 #include <QImage>
 #include <QMetaObject>
 
-#include "core/overlay/overlay_sources.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/video_follow.h"
+#include "core/overlay/overlay_sources.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
+#include "widgets/common/composite_gate.h"
 #include "widgets/common/latest_request_worker.h"
 #include "widgets/layers/point_cloud_layer.h"
 #include "widgets/layers/trajectory_layer.h"
@@ -20,13 +21,6 @@
 #include "widgets/viewport/viewport_widget.h"
 
 namespace s4d::app {
-namespace {
-
-// A step draws the 3D view once its cloud and bodies are in, or this long after the step if
-// one is late (scrubbing still shows frames): not once per piece as each arrives.
-constexpr int kStepRenderDeadlineMs = 100;
-
-}  // namespace
 
 SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject* parent)
     : QObject(parent), panes_(panes), cloudWorker_(std::make_unique<ui::LatestRequestWorker>()) {
@@ -41,12 +35,28 @@ SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject
           &SequenceViewController::releaseRendersIfFrameComplete);
   if (ui::InteractionDetail* detail = sceneLayers_->interactionDetail())
     detail->setFrameInProgress([this] { return frameInProgress(); });
+  gate_ = new ui::CompositeGate(panes_.viewport->window());
+}
+
+void SequenceViewController::addFramePiece(std::function<bool()> pending) {
+  extraPieces_.push_back(std::move(pending));
+}
+
+void SequenceViewController::framePieceArrived() {
+  releaseRendersIfFrameComplete();
+}
+
+ui::CompositeGate* SequenceViewController::compositeGate() const {
+  return gate_;
 }
 
 bool SequenceViewController::frameInProgress() const {
   const bool cloudPending = wantedLidarFrame_ >= 0 && lidarLayer_->tag() != wantedLidarFrame_ &&
                             wantedLidarFrame_ != lidarFailedFrame_;
-  return cloudPending || sceneLayers_->bodiesPending() || videoInFlight_ >= 0;
+  if (cloudPending || sceneLayers_->bodiesPending() || videoInFlight_ >= 0) return true;
+  for (const auto& pending : extraPieces_)
+    if (pending()) return true;
+  return false;
 }
 
 SequenceViewController::~SequenceViewController() {
@@ -108,6 +118,7 @@ void SequenceViewController::clear() {
   trajectoryLayer_->setTrajectory({});
   wantedVideoFrame_ = wantedLidarFrame_ = videoInFlight_ = lidarFailedFrame_ = -1;
   cameraInitialized_ = false;
+  if (gate_) gate_->release();
   laneExtras_ = {};
   laneTracks_.reset();
   panes_.video->clear();
@@ -143,7 +154,11 @@ void SequenceViewController::setLaneExtras(int imuFrames, double imuRate,
 
 void SequenceViewController::onFrameChanged(int frame, double time) {
   if (!sequence_) return;
-  panes_.viewport->holdRenders(kStepRenderDeadlineMs);
+  // A step draws the 3D view once its cloud and bodies are in and composes the window once
+  // the whole frame is in, or at the deadline if a piece is late (a scrub still shows
+  // frames): not once per piece as each arrives.
+  panes_.viewport->holdRenders(stepDeadlineMs_);
+  if (gate_ && panes_.viewport->isVisible()) gate_->hold(stepDeadlineMs_);
   if (frame < static_cast<int>(sequence_->lidarFrameCount())) {
     wantedLidarFrame_ = frame;
     cloudWorker_->request(frame);
@@ -164,6 +179,7 @@ void SequenceViewController::onFrameChanged(int frame, double time) {
 void SequenceViewController::releaseRendersIfFrameComplete() {
   if (lidarLayer_->tag() == wantedLidarFrame_ && !sceneLayers_->bodiesPending())
     panes_.viewport->releaseRenders();
+  if (gate_ && !frameInProgress()) gate_->release();
 }
 
 void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const PointCloud> cloud,
@@ -173,6 +189,7 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
     lidarFailedFrame_ = frame;
     panes_.inspector->setSection(tr("Frame"), {{tr("error"), error}});
     panes_.viewport->releaseRenders();
+    releaseRendersIfFrameComplete();
     return;
   }
   lidarLayer_->setCloud(*cloud, frame);
@@ -186,16 +203,18 @@ void SequenceViewController::onCloudLoaded(int frame, std::shared_ptr<const Poin
 }
 
 void SequenceViewController::onVideoFrame(int frame, QImage image, QString error) {
-  if (frame == videoInFlight_) videoInFlight_ = -1;  // shown or failed: no longer on its way
-  if (!video_ ||
-      !showDecodedVideoFrame(frame, wantedVideoFrame_, panes_.video->frameIndex(), !error.isEmpty()))
-    return;
-  if (!error.isEmpty()) {
-    panes_.video->setMessage(error);
-    return;
+  const bool arrived = frame == videoInFlight_;
+  if (arrived) videoInFlight_ = -1;  // shown or failed: no longer on its way
+  if (video_ && showDecodedVideoFrame(frame, wantedVideoFrame_, panes_.video->frameIndex(),
+                                      !error.isEmpty())) {
+    if (!error.isEmpty()) {
+      panes_.video->setMessage(error);
+    } else {
+      panes_.video->setFrame(frame, std::move(image));
+      emit videoFrameShown(frame);
+    }
   }
-  panes_.video->setFrame(frame, std::move(image));
-  emit videoFrameShown(frame);
+  if (arrived) releaseRendersIfFrameComplete();
 }
 
 void SequenceViewController::setBookmarks(std::vector<double> times) {

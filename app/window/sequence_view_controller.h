@@ -6,7 +6,9 @@
 #include <QImage>
 #include <QObject>
 #include <QPointer>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "app/window/stream_clocks.h"
 #include "app/window/timeline_lanes.h"
@@ -28,6 +30,7 @@ class InspectorPanel;
 class PlaybackController;
 class PointCloudLayer;
 class TrajectoryLayer;
+class CompositeGate;
 class LatestRequestWorker;
 class LayerPanel;
 }  // namespace s4d::ui
@@ -81,6 +84,15 @@ class SequenceViewController : public QObject {
   // Some piece of the playhead's frame (LiDAR cloud, bodies, video frame) is still on its
   // way: the 3D view's full detail waits for it.
   bool frameInProgress() const;
+  // Another pane's piece of the playhead's frame made elsewhere (the video overlay): the
+  // frame is in progress while `pending()` is true, and the owner calls framePieceArrived()
+  // when it lands.
+  void addFramePiece(std::function<bool()> pending);
+  void framePieceArrived();
+  // A step composes the window once, when every piece of its frame is in, or this long
+  // after the step if one is late (default 100 ms). The 3D view's draw waits as long.
+  void setStepDeadlineMs(int ms) { stepDeadlineMs_ = ms; }
+  ui::CompositeGate* compositeGate() const;
   // Waits until the pending LiDAR load finished (tests only).
   void waitForLidarIdle();
 
@@ -92,7 +104,8 @@ class SequenceViewController : public QObject {
   void onFrameChanged(int frame, double time);
   void onCloudLoaded(int frame, std::shared_ptr<const s4d::PointCloud> cloud, QString error);
   void onVideoFrame(int frame, QImage image, QString error);
-  // Draws the held 3D view once the wanted frame's cloud and bodies are shown.
+  // Draws the held 3D view once the wanted frame's cloud and bodies are shown, and composes
+  // the held window once every piece is in.
   void releaseRendersIfFrameComplete();
   void buildTimelineLanes();
   void updateInspector(int frame, double time);
@@ -113,6 +126,9 @@ class SequenceViewController : public QObject {
   int videoInFlight_ = -1;      // the wanted video frame until it (or its error) arrives
   int lidarFailedFrame_ = -1;   // the last LiDAR frame that failed to load
   bool cameraInitialized_ = false;
+  std::vector<std::function<bool()>> extraPieces_;
+  QPointer<ui::CompositeGate> gate_;  // a child of the window
+  int stepDeadlineMs_ = 100;
 };
 
 }  // namespace s4d::app

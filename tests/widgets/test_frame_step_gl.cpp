@@ -34,6 +34,7 @@
 #include "gui_thread_profile.h"
 #include "tests/support/test_support.h"
 #include "vtk_error_guard.h"
+#include "widgets/common/composite_gate.h"
 #include "widgets/layers/body_mesh_layer.h"
 #include "widgets/layers/camera_frustum_layer.h"
 #include "widgets/layers/human_points_layer.h"
@@ -246,21 +247,31 @@ class FrameStepGlTest : public QObject {
     }
     const std::size_t budget = detail->options().pointBudget;
     DrawCounter draws(w.viewport());
-    long drawsInSteps = 0;
-
-    Stats wall, guiCpu, processCpu;
-    const int steps = std::min(40, frames - 12);
     QAction* next = w.actions()->action("play.next");
-    profilingApp()->startProfile();
-    double directMs = 0;  // the step's own call (not inside an event)
-    for (int i = 1; i <= steps; ++i) {
-      const int frame = 10 + i;
+    ui::CompositeGate* gate = view->compositeGate();
+    QVERIFY(gate);
+    const bool measuring = !qEnvironmentVariableIsEmpty("S4D_MEASURE_SEQUENCE");
+    // The light sequence's steps must each compose the window exactly once: a deadline no
+    // step reaches even on a loaded machine makes that independent of timing. A measured
+    // sequence keeps the studio's deadline.
+    if (!measuring) view->setStepDeadlineMs(20000);
+
+    // One step (the F key's action) until every pane shows the frame (`settledMs`, the 3D
+    // view's draw not included) and the 3D view has drawn it (`shownMs`); window composites
+    // counted as the 3D view's rendered() (it follows every composite of the window).
+    struct StepRun {
+      Stats settledMs, shownMs, guiCpu, processCpu, composites;
+      long draws = 0;
+      double directMs = 0;  // the step calls themselves (not inside an event)
+    };
+    auto runStep = [&](int frame, StepRun& run) {
       QElapsedTimer clock;
       const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID), proc0 = cpuMs(CLOCK_PROCESS_CPUTIME_ID);
       const long draws0 = draws.count;
+      QSignalSpy composed(w.viewport(), &ui::ViewportWidget::rendered);
       clock.start();
       next->trigger();
-      directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
+      run.directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
       QCOMPARE(w.playback()->currentFrame(), frame);
       const int video = view->videoFrameForCurrentTime();
       if (!settled(frame, video)) {
@@ -277,20 +288,22 @@ class FrameStepGlTest : public QObject {
         loop.exec();
         for (auto& conn : c) disconnect(conn);
       }
+      run.settledMs.values.push_back(clock.nsecsElapsed() * 1e-6);
       if (w.viewport()->renderPending()) {  // until the 3D view has shown the frame too
         QSignalSpy drawn(w.viewport(), &ui::ViewportWidget::rendered);
         drawn.wait(20000);
       }
-      wall.values.push_back(clock.nsecsElapsed() * 1e-6);
-      guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
-      drawsInSteps += draws.count - draws0;
+      run.shownMs.values.push_back(clock.nsecsElapsed() * 1e-6);
+      run.guiCpu.values.push_back(cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0);
+      run.composites.values.push_back(static_cast<double>(composed.count()));
+      run.draws += draws.count - draws0;
       // Stepping is moving: the frame and the map together draw within the budget.
       if (detail->moving())
         QVERIFY2(drawnPoints(w) <= budget,
                  qPrintable(QString("%1 points drawn while stepping, budget %2")
                                 .arg(drawnPoints(w))
                                 .arg(budget)));
-      processCpu.values.push_back(cpuMs(CLOCK_PROCESS_CPUTIME_ID) - proc0);
+      run.processCpu.values.push_back(cpuMs(CLOCK_PROCESS_CPUTIME_ID) - proc0);
       QVERIFY2(settled(frame, video),
                qPrintable(QString("frame %1: lidar %2 body %3 points %4 frustum %5 overlay %6/%7 "
                                   "video %8 (want %9)")
@@ -304,11 +317,64 @@ class FrameStepGlTest : public QObject {
                               .arg(w.videoPane()->frameIndex())
                               .arg(video)));
       QCOMPARE(panes->plotPanel()->playheadTime(), w.playback()->currentTime());
+    };
+    auto printRun = [&](const char* what, const StepRun& run, int steps) {
+      qInfo(
+          "frame step %s over %d steps (%zu-point frames, %s video): every pane updated after "
+          "median %.1f ms, max %.1f ms wall, shown by the 3D view too after median %.1f ms, "
+          "mean %.1f ms, max %.1f ms; window composites per step mean %.2f, max %.0f; 3D draws "
+          "per step %.2f; GUI thread CPU mean %.1f ms max %.1f ms; process CPU (all threads) "
+          "mean %.1f ms",
+          what, steps, seq->lidarFrame(11)->size(),
+          hasVideo ? qPrintable(QString("%1x%2")
+                                    .arg(w.videoPane()->image().width())
+                                    .arg(w.videoPane()->image().height()))
+                   : "no",
+          run.settledMs.median(), run.settledMs.max(), run.shownMs.median(), run.shownMs.mean(),
+          run.shownMs.max(), run.composites.mean(), run.composites.max(),
+          static_cast<double>(run.draws) / steps, run.guiCpu.mean(), run.guiCpu.max(),
+          run.processCpu.mean());
+    };
+
+    int frame = 10;
+    // The old behaviour for comparison (printed only): the gate off, each pane composing the
+    // window when its piece arrives.
+    const int steps = std::min(40, frames - 12);
+    const int ungatedSteps = std::max(0, std::min(measuring ? 20 : 4, frames - 12 - steps));
+    if (ungatedSteps > 0) {
+      StepRun ungated;
+      gate->setEnabled(false);
+      profilingApp()->startProfile();
+      for (int i = 0; i < ungatedSteps && !QTest::currentTestFailed(); ++i)
+        runStep(++frame, ungated);
+      profilingApp()->stopProfile();
+      gate->setEnabled(true);
+      if (QTest::currentTestFailed()) return;
+      printProfile("frame step, gate off", ungatedSteps, ungated.directMs);
+      printRun("(gate off)", ungated, ungatedSteps);
     }
+    StepRun gated;
+    const long gateComposites0 = gate->composites();
+    profilingApp()->startProfile();
+    for (int i = 0; i < steps && !QTest::currentTestFailed(); ++i) runStep(++frame, gated);
     profilingApp()->stopProfile();
-    printProfile("frame step", steps, directMs);
-    // The interaction level against the full detail, each drawn for real a few times.
-    Stats fullWall, fullCpu, coarseWall, coarseCpu;
+    if (QTest::currentTestFailed()) return;
+    printProfile("frame step", steps, gated.directMs);
+    printRun("(gated)", gated, steps);
+    qInfo("composite gate: %.2f composites per step let through",
+          static_cast<double>(gate->composites() - gateComposites0) / steps);
+    // Each step composes the window once, when its last piece is in (the timeline, plots,
+    // video frame, overlay and 3D view together), not once per piece as it arrives.
+    if (!measuring)
+      for (std::size_t i = 0; i < gated.composites.values.size(); ++i)
+        QVERIFY2(gated.composites.values[i] == 1,
+                 qPrintable(QString("step %1 composed the window %2 times")
+                                .arg(i + 1)
+                                .arg(gated.composites.values[i])));
+
+    // The interaction level against the rest level (and the whole cloud, uncapped), each
+    // drawn for real a few times.
+    Stats restWall, restCpu, coarseWall, coarseCpu, fullWall, fullCpu;
     const std::size_t coarsePoints = drawnPoints(w), stepBudget = detail->budget();
     for (int k = 0; k < 6; ++k) {
       detail->moved();
@@ -316,25 +382,30 @@ class FrameStepGlTest : public QObject {
     }
     detail->rest();
     QVERIFY(!detail->moving());
-    QCOMPARE(drawnPoints(w), allPoints(w));  // at rest: every point again
-    for (int k = 0; k < 6; ++k) timeOneDraw(w.viewport(), fullWall, fullCpu);
+    // At rest: every point again, up to the rest budget.
+    const std::size_t restPoints = drawnPoints(w), restBudget = detail->options().restPointBudget;
+    QVERIFY(restPoints >= std::min(allPoints(w), detail->options().minRestPointBudget / 2));
+    QVERIFY2(restPoints == allPoints(w) || (restBudget > 0 && restPoints <= restBudget),
+             qPrintable(QString("%1 of %2 points at rest, rest budget %3")
+                            .arg(restPoints)
+                            .arg(allPoints(w))
+                            .arg(restBudget)));
+    for (int k = 0; k < 4; ++k) timeOneDraw(w.viewport(), restWall, restCpu);
+    const std::size_t restBudgetNow = detail->restBudget();
+    if (restPoints < allPoints(w)) {
+      ui::InteractionDetailOptions o = detail->options();
+      o.restPointBudget = 0;
+      detail->setOptions(o);
+      QCOMPARE(drawnPoints(w), allPoints(w));
+      for (int k = 0; k < 3; ++k) timeOneDraw(w.viewport(), fullWall, fullCpu);
+    }
     qInfo(
         "3D draw (requested until shown): interaction level %zu points (adapted budget %zu) "
-        "median %.1f ms wall, "
-        "%.1f ms GUI CPU; full detail %zu points median %.1f ms wall, %.1f ms GUI CPU; %.2f "
-        "3D draws per step",
-        coarsePoints, stepBudget, coarseWall.median(), coarseCpu.median(), allPoints(w),
-        fullWall.median(), fullCpu.median(), static_cast<double>(drawsInSteps) / steps);
-    qInfo(
-        "frame step over %d steps (%zu-point frames, %s video): every pane updated after "
-        "median %.1f ms, mean %.1f ms, max %.1f ms wall; GUI thread CPU mean %.1f ms max %.1f "
-        "ms; process CPU (all threads) mean %.1f ms",
-        steps, seq->lidarFrame(11)->size(),
-        hasVideo ? qPrintable(QString("%1x%2")
-                                  .arg(w.videoPane()->image().width())
-                                  .arg(w.videoPane()->image().height()))
-                 : "no",
-        wall.median(), wall.mean(), wall.max(), guiCpu.mean(), guiCpu.max(), processCpu.mean());
+        "median %.1f ms wall, %.1f ms GUI CPU; rest level %zu points (rest budget %zu) median "
+        "%.1f ms wall, %.1f ms GUI CPU; all %zu points median %.1f ms wall, %.1f ms GUI CPU",
+        coarsePoints, stepBudget, coarseWall.median(), coarseCpu.median(), restPoints,
+        restBudgetNow, restWall.median(), restCpu.median(), allPoints(w), fullWall.median(),
+        fullCpu.median());
     QVERIFY(!w.viewport()->grabImage().isNull());
     QCOMPARE(vtkErrors_->errors, 0);
   }
@@ -405,9 +476,19 @@ class FrameStepGlTest : public QObject {
                                  w.reviewPanes()->overlayLidarFrame() == frame &&
                                  (w.videoPane()->frameIndex() == view->videoFrameForCurrentTime()),
                              30000);
-    // At rest the 3D view goes back to full detail by itself.
+    // At rest the 3D view goes back to the rest level by itself: every point, up to the rest
+    // budget (which the rest draws keep within about 90 ms).
     QTRY_VERIFY_WITH_TIMEOUT(!layers->interactionDetail()->moving(), 5000);
-    QCOMPARE(drawnPoints(w), allPoints(w));
+    // The rest budget adapts after each timed rest draw: the bound is its ceiling.
+    const std::size_t restBudget = layers->interactionDetail()->options().restPointBudget;
+    QVERIFY2(drawnPoints(w) == allPoints(w) || (restBudget > 0 && drawnPoints(w) <= restBudget),
+             qPrintable(QString("%1 of %2 points at rest, rest budget %3")
+                            .arg(drawnPoints(w))
+                            .arg(allPoints(w))
+                            .arg(restBudget)));
+    // Even strides may draw up to half a layer's share less, never fewer.
+    QVERIFY(drawnPoints(w) >=
+            std::min(allPoints(w), layers->interactionDetail()->options().minRestPointBudget / 2));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 };

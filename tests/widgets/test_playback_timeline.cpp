@@ -1,12 +1,41 @@
-// Playback controller and timeline widget, offscreen.
+// Playback controller and timeline widget, and the composite gate that composes the window
+// once per step, offscreen.
+#include <QHBoxLayout>
 #include <QSignalSpy>
 #include <QTest>
 
+#include "widgets/common/composite_gate.h"
 #include "widgets/timeline/playback_controller.h"
 #include "widgets/timeline/timeline_widget.h"
 
 using s4d::ui::PlaybackController;
 using s4d::ui::TimelineWidget;
+
+namespace {
+
+// A pane that counts its paints.
+class CountingPane : public QWidget {
+ public:
+  int paints = 0;
+
+ protected:
+  void paintEvent(QPaintEvent*) override { ++paints; }
+};
+
+// Counts the window's update requests that reach it (installed before the gate, so it runs
+// after it and sees only what the gate lets through: one each composite).
+class CompositeCounter : public QObject {
+ public:
+  int composites = 0;
+
+ protected:
+  bool eventFilter(QObject*, QEvent* e) override {
+    if (e->type() == QEvent::UpdateRequest) ++composites;
+    return false;
+  }
+};
+
+}  // namespace
 
 class PlaybackTimelineTest : public QObject {
   Q_OBJECT
@@ -126,6 +155,71 @@ class PlaybackTimelineTest : public QObject {
     QCOMPARE(tl.visibleEnd(), 10.0);
     tl.setPlayheadTime(1.0);
     QCOMPARE(tl.playheadTime(), 1.0);
+  }
+
+  // Two panes updated at different moments compose the window twice; held, once, when
+  // released (both painted in it); a late piece is bounded by the deadline; a composite owed
+  // at release happens even if the next step holds again at once.
+  void compositeGateComposesOncePerHeldFrame() {
+    QWidget window;
+    auto* layout = new QHBoxLayout(&window);
+    auto* a = new CountingPane;
+    auto* b = new CountingPane;
+    layout->addWidget(a);
+    layout->addWidget(b);
+    window.resize(300, 100);
+    CompositeCounter counter;
+    window.installEventFilter(&counter);
+    auto* gate = new s4d::ui::CompositeGate(&window);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY(a->paints > 0 && b->paints > 0);
+    QTest::qWait(50);
+    auto pieceAt = [](QWidget* pane) {
+      pane->update();
+      QTest::qWait(40);  // the event loop runs between the pieces
+    };
+
+    int composites = counter.composites, paintsA = a->paints, paintsB = b->paints;
+    pieceAt(a);
+    pieceAt(b);
+    QCOMPARE(counter.composites - composites, 2);  // the old behaviour: one per piece
+
+    composites = counter.composites;
+    gate->hold(10000);
+    pieceAt(a);
+    pieceAt(b);
+    QCOMPARE(counter.composites, composites);  // nothing shown while the frame is incomplete
+    QCOMPARE(a->paints, paintsA + 1);
+    QVERIFY(gate->deferred() > 0);
+    gate->release();
+    QTRY_COMPARE(counter.composites, composites + 1);
+    QTest::qWait(40);
+    QCOMPARE(counter.composites, composites + 1);
+    QCOMPARE(a->paints, paintsA + 2);
+    QCOMPARE(b->paints, paintsB + 2);
+
+    composites = counter.composites;
+    gate->hold(60);  // a piece that never arrives: the deadline composes
+    pieceAt(a);
+    QTRY_COMPARE(counter.composites, composites + 1);
+    QVERIFY(!gate->held());
+
+    composites = counter.composites;
+    gate->hold(10000);
+    pieceAt(a);
+    gate->release();
+    gate->hold(10000);  // the next step, before the owed composite was delivered
+    QTRY_COMPARE(counter.composites, composites + 1);
+    QVERIFY(gate->held());
+    gate->release();
+
+    composites = counter.composites;
+    gate->setEnabled(false);  // off: holds nothing
+    gate->hold(10000);
+    QVERIFY(!gate->held());
+    pieceAt(a);
+    QCOMPARE(counter.composites, composites + 1);
   }
 };
 

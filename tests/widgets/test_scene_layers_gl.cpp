@@ -4,7 +4,11 @@
 // one facing the camera), toggles, recolours and is uploaded once; picking returns the point under
 // the cursor, snaps to it from a few pixels away and ignores points behind the surface; a real
 // mouse click selects.
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkNew.h>
+#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <QApplication>
 #include <QElapsedTimer>
@@ -189,6 +193,64 @@ class SceneLayersGlTest : public QObject {
     videoLate = false;  // the whole frame is in: the rest follows
     QTRY_VERIFY_WITH_TIMEOUT(!detail.moving(), 10000);
     QVERIFY2(drawnBeforeRest >= 0, "rested before the held frame's moving draw was shown");
+    QCOMPARE(layer.drawnCount(), layer.pointCount());
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  // At rest the point layers draw every point only up to the rest budget, so the one draw
+  // that blocks the GUI thread after a move is bounded too: each draw's points are counted
+  // as it starts. The rest budget follows the timed rest draws within its bounds.
+  void restLevelIsBoundedByTheRestBudget() {
+    using s4d::ui::adaptedBudget;
+    using s4d::ui::restBudgetOptions;
+    s4d::ui::InteractionDetailOptions d;  // rest: 150k..300k points, 90 ms a draw
+    QCOMPARE(adaptedBudget(restBudgetOptions(d), 300000, 300000, 180.0), std::size_t{225000});
+    QCOMPARE(adaptedBudget(restBudgetOptions(d), 150000, 150000, 900.0), std::size_t{150000});
+    QCOMPARE(adaptedBudget(restBudgetOptions(d), 300000, 300000, 10.0), std::size_t{300000});
+
+    View v;
+    QVERIFY(QTest::qWaitForWindowExposed(&v.window));
+    s4d::ui::PointCloudLayer layer(v.vp->renderer(), "grid");
+    layer.setCloud(grid(0.01f), 1);  // 40401 points
+    v.lookDown();
+    v.render();
+    s4d::ui::InteractionDetailOptions o;
+    o.pointBudget = o.minPointBudget = 4000;
+    o.targetDrawMs = 0;  // fixed budgets
+    o.restPointBudget = 10000;
+    o.targetRestDrawMs = 0;
+    o.restMs = 40;
+    // The points each draw starts with.
+    struct Draws {
+      std::vector<std::size_t> points;
+      s4d::ui::PointCloudLayer* layer;
+    } draws{{}, &layer};
+    vtkNew<vtkCallbackCommand> count;
+    count->SetClientData(&draws);
+    count->SetCallback([](vtkObject*, unsigned long, void* d, void*) {
+      auto* x = static_cast<Draws*>(d);
+      x->points.push_back(x->layer->drawnCount());
+    });
+    const unsigned long counter = v.vp->renderWindow()->AddObserver(vtkCommand::StartEvent, count);
+    s4d::ui::InteractionDetail detail(v.vp, o);
+    detail.addLayer(&layer);  // at rest already: thinned to the rest budget at once
+    QCOMPARE(layer.drawnCount(), std::size_t{8081});  // every 5th of 40401
+    for (int move = 0; move < 3; ++move) {
+      detail.moved();
+      QCOMPARE(layer.drawnCount(), std::size_t{3673});  // moving: every 11th
+      v.vp->requestRender();
+      QTRY_VERIFY_WITH_TIMEOUT(!detail.moving(), 10000);
+      QTRY_VERIFY_WITH_TIMEOUT(!v.vp->renderPending(), 10000);
+    }
+    v.vp->renderWindow()->RemoveObserver(counter);
+    QVERIFY(draws.points.size() >= 6);                 // a moving and a rest draw per move
+    QCOMPARE(draws.points.back(), std::size_t{8081});  // the last draw was at rest
+    for (std::size_t n : draws.points)
+      QVERIFY2(n <= o.restPointBudget, qPrintable(QString("a draw of %1 points").arg(n)));
+    QVERIFY(detail.lastRestDrawMs() >= 0);  // the rest draw was timed
+
+    o.restPointBudget = 0;  // no rest budget: every point at rest
+    detail.setOptions(o);
     QCOMPARE(layer.drawnCount(), layer.pointCount());
     QCOMPARE(vtkErrors_->errors, 0);
   }

@@ -39,11 +39,20 @@ std::size_t adaptedBudget(const InteractionDetailOptions& options, std::size_t c
   return std::clamp(static_cast<std::size_t>(std::min(next, 1e12)), options.minPointBudget, hi);
 }
 
+InteractionDetailOptions restBudgetOptions(const InteractionDetailOptions& options) {
+  InteractionDetailOptions rest = options;
+  rest.pointBudget = options.restPointBudget;
+  rest.minPointBudget = std::min(options.minRestPointBudget, options.restPointBudget);
+  rest.targetDrawMs = options.targetRestDrawMs;
+  return rest;
+}
+
 InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetailOptions options)
     : viewport_(viewport), options_(options), restTimer_(new QTimer(this)) {
   restTimer_->setSingleShot(true);
   connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::onRestTimer);
   budget_ = options_.pointBudget;
+  restBudget_ = options_.restPointBudget;
   watchCamera();
   if (vtkRenderWindow* window = viewport_->renderWindow())
     renderObserver_ =
@@ -51,9 +60,25 @@ InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetail
   connect(viewport_, &ViewportWidget::rendered, this, &InteractionDetail::onShown);
 }
 
+std::vector<std::size_t> InteractionDetail::visibleCounts() const {
+  std::vector<std::size_t> counts;
+  counts.reserve(layers_.size());
+  for (const PointCloudLayer* layer : layers_)
+    counts.push_back(layer->visible() ? layer->pointCount() : 0);
+  return counts;
+}
+
 void InteractionDetail::onRenderStart(vtkObject*, unsigned long, void*) {
-  if (!moving_ || timingDraw_) return;
-  timingDraw_ = true;
+  // A layer got a new cloud or was toggled since the limits were shared out (e.g. the scene
+  // map loaded while the view rested): share them out again before this draw.
+  if (visibleCounts() != limitedCounts_) applyLimits(moving_ ? budget_ : restBudget_);
+  if (moving_ ? timingDraw_ : !restArmed_) return;
+  if (moving_) {
+    timingDraw_ = true;
+  } else {
+    restArmed_ = false;
+    timingRest_ = true;
+  }
   timedPoints_ = 0;
   for (const PointCloudLayer* layer : layers_)
     if (layer->visible()) timedPoints_ += layer->drawnCount();
@@ -62,6 +87,15 @@ void InteractionDetail::onRenderStart(vtkObject*, unsigned long, void*) {
 
 void InteractionDetail::onShown() {
   // rendered() also follows composites of other widgets: only the first after a draw counts.
+  if (timingRest_) {
+    timingRest_ = false;
+    lastRestDrawMs_ = drawClock_.nsecsElapsed() * 1e-6;
+    // The next rest draws as many points as this machine draws in the target time now.
+    if (restBudget_ > 0)
+      restBudget_ =
+          adaptedBudget(restBudgetOptions(options_), restBudget_, timedPoints_, lastRestDrawMs_);
+    return;
+  }
   if (!timingDraw_) return;
   timingDraw_ = false;
   lastDrawMs_ = drawClock_.nsecsElapsed() * 1e-6;
@@ -105,24 +139,26 @@ void InteractionDetail::onCameraDragEnd(vtkObject*, unsigned long, void*) {
 
 void InteractionDetail::addLayer(PointCloudLayer* layer) {
   if (std::find(layers_.begin(), layers_.end(), layer) == layers_.end()) layers_.push_back(layer);
-  if (moving_) applyLimits();
+  applyLimits(moving_ ? budget_ : restBudget_);
 }
 
 void InteractionDetail::removeLayer(PointCloudLayer* layer) {
   layers_.erase(std::remove(layers_.begin(), layers_.end(), layer), layers_.end());
   layer->setDrawLimit(0);
-  if (moving_) applyLimits();
+  applyLimits(moving_ ? budget_ : restBudget_);
 }
 
 void InteractionDetail::setOptions(const InteractionDetailOptions& options) {
   options_ = options;
   budget_ = options_.pointBudget;
-  if (moving_) applyLimits();
+  restBudget_ = options_.restPointBudget;
+  applyLimits(moving_ ? budget_ : restBudget_);
 }
 
 void InteractionDetail::moved() {
   moving_ = true;
-  applyLimits();
+  restArmed_ = timingRest_ = false;
+  applyLimits(budget_);
   if (cameraDragging_)
     restTimer_->stop();  // still dragging: the release starts the wait
   else
@@ -147,24 +183,28 @@ void InteractionDetail::rest() {
   if (!moving_) return;
   moving_ = false;
   cameraDragging_ = false;
-  timingDraw_ = false;  // a moving draw not shown yet: its time would mix in the full one
-  bool changed = false;
-  for (PointCloudLayer* layer : layers_) {
-    changed = changed || layer->drawnCount() != layer->pointCount();
-    layer->setDrawLimit(0);
+  timingDraw_ = false;  // a moving draw not shown yet: its time would mix in the rest one
+  if (applyLimits(restBudget_) && viewport_) {
+    restArmed_ = true;  // time the rest draw: the next rest budget follows it
+    viewport_->requestRender();
   }
-  if (changed && viewport_) viewport_->requestRender();
   emit rested();
 }
 
-void InteractionDetail::applyLimits() {
-  std::vector<std::size_t> counts;
-  counts.reserve(layers_.size());
-  for (const PointCloudLayer* layer : layers_)
-    counts.push_back(layer->visible() ? layer->pointCount() : 0);
-  const std::vector<std::size_t> limits = interactionLimits(counts, budget_);
+bool InteractionDetail::applyLimits(std::size_t budget) {
+  limitedCounts_ = visibleCounts();
+  // Budget 0: every point (all limits 0).
+  const std::vector<std::size_t> limits = budget > 0
+                                              ? interactionLimits(limitedCounts_, budget)
+                                              : std::vector<std::size_t>(limitedCounts_.size(), 0);
   // A hidden layer costs nothing to draw: it stays whole.
-  for (std::size_t i = 0; i < layers_.size(); ++i) layers_[i]->setDrawLimit(limits[i]);
+  bool changed = false;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const std::size_t before = layers_[i]->drawnCount();
+    layers_[i]->setDrawLimit(limits[i]);
+    changed = changed || layers_[i]->drawnCount() != before;
+  }
+  return changed;
 }
 
 }  // namespace s4d::ui
