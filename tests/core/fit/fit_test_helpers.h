@@ -4,11 +4,13 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "core/body/lbs.h"
 #include "core/body/procedural_body.h"
 #include "core/body/visibility.h"
 #include "core/fit/fit_input.h"
+#include "core/fit/floor_height.h"
 
 namespace s4d::fit::testing {
 
@@ -52,5 +54,16 @@ inline FitInput walkingInput(int n, double speed, double pointResolution = 0.01)
 inline JointMatrix jointsOf(const FitInput& in, const SmplPose& pose, const Eigen::Vector3d& t) {
   return evaluateFrame(*in.model, shapeBody(*in.model, in.betas), pose, t, false).joints;
 }
+
+// The penetration metric before the solid-aware depth: straight down from the floor at(p)
+// (FloorHeight's default depth), to compare the two.
+class VerticalDepth : public FloorHeight {
+ public:
+  explicit VerticalDepth(const FloorHeight& f) : f_(f) {}
+  std::optional<double> at(const Eigen::Vector3d& p) const override { return f_.at(p); }
+
+ private:
+  const FloorHeight& f_;
+};
 
 }  // namespace s4d::fit::testing

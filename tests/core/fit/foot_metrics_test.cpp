@@ -21,6 +21,7 @@ namespace {
 
 using testing::proceduralModel;
 using testing::uprightPose;
+using testing::VerticalDepth;
 
 // Largest x of any foot vertex of the upright body at trans (0, 0, 0) (its toes' front).
 double frontFootX() {
@@ -206,16 +207,6 @@ TEST(FootMetrics, OnAMeshFloorAFootSunkIntoATreadPenetratesByItsDepth) {
   EXPECT_EQ(f.penetratingFraction, 1.0);
   EXPECT_EQ(f.contactPairs, 5 * 4);
 }
-
-// The old metric (straight down from the floor at(p)), for comparison.
-class VerticalDepth : public FloorHeight {
- public:
-  explicit VerticalDepth(const FloorHeight& f) : f_(f) {}
-  std::optional<double> at(const Eigen::Vector3d& p) const override { return f_.at(p); }
-
- private:
-  const FloorHeight& f_;
-};
 
 TEST(MeshFloor, DepthIsToTheNearestBareSurfaceOfTheSolid) {
   const MeshFloor floor(stairsMesh());

@@ -20,6 +20,7 @@
 #include "core/npz/npz.h"
 #include "core/pointcloud/ply.h"
 #include "core/synth/generator.h"
+#include "fit_test_helpers.h"
 #include "test_support.h"
 
 namespace s4d::fit {
@@ -53,16 +54,7 @@ SmplMotion motionOf(const FitInput& in, const std::vector<SmplPose>& poses,
   return m;
 }
 
-// The penetration metric before the solid-aware depth: straight down from the floor at(p)
-// (FloorHeight's default depth), printed beside the new one for comparison.
-class VerticalDepth : public FloorHeight {
- public:
-  explicit VerticalDepth(const FloorHeight& f) : f_(f) {}
-  std::optional<double> at(const Eigen::Vector3d& p) const override { return f_.at(p); }
-
- private:
-  const FloorHeight& f_;
-};
+using testing::VerticalDepth;
 
 struct Figures {
   double imu = 0, fit = 0, icp = 0, fitSeconds = 0, icpSeconds = 0;
