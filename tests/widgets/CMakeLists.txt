@@ -30,6 +30,7 @@ add_test(NAME test_viewport_offscreen COMMAND xvfb-run -a -s "-screen 0 1280x102
          ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_viewport_offscreen>)
 set_tests_properties(test_viewport_offscreen PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS "gui;gl" TIMEOUT 300)
 s4d_qtest(test_scene_layers_gl GL)
+target_sources(test_scene_layers_gl PRIVATE scene_layers_measure.cpp)
 s4d_qtest(test_scene_layers_playhead)
 s4d_qtest(test_timeline_lanes)
 s4d_qtest(test_fit_controller)
