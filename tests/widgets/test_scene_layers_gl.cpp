@@ -20,9 +20,9 @@
 #include "core/body/procedural_body.h"
 #include "core/model/point_cloud.h"
 #include "core/pointcloud/scene_lod.h"
-#include "tests/support/test_support.h"
 #include "gl_test_view.h"
 #include "scene_layers_measure.h"
+#include "tests/support/test_support.h"
 #include "vtk_error_guard.h"
 #include "widgets/layers/body_mesh_layer.h"
 #include "widgets/layers/camera_frustum_layer.h"
@@ -71,7 +71,6 @@ QPoint imagePixel(ViewportWidget* vp, const Eigen::Vector3d& w) {
   const int h = vp->renderer()->GetSize()[1];
   return QPoint(static_cast<int>(std::lround(d.x())), h - 1 - static_cast<int>(std::lround(d.y())));
 }
-
 
 }  // namespace
 
@@ -165,7 +164,7 @@ class SceneLayersGlTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(detail.lastDrawMs() >= 0 && !v.vp->renderPending(), 10000);
     QTest::qWait(8 * o.restMs);
     QVERIFY(detail.moving());  // still waiting for the video frame
-    videoLate = false;  // the whole frame is in: the rest follows
+    videoLate = false;         // the whole frame is in: the rest follows
     QTRY_VERIFY_WITH_TIMEOUT(!detail.moving(), 10000);
     QVERIFY2(drawnBeforeRest >= 0, "rested before the held frame's moving draw was shown");
     QCOMPARE(layer.drawnCount(), layer.pointCount());
