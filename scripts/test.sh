@@ -30,18 +30,29 @@ stage_tests() {
 }
 # Inside run_stage's `if !`, bash ignores set -e, so every step below says `|| return 1`.
 stage_sanitize() {
+  # clang: its sanitized compile is about a sixth cheaper than gcc's. A tree configured with
+  # another compiler cannot be switched in place, so it is rebuilt.
+  if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang++' build-asan/CMakeCache.txt; then
+    rm -rf build-asan
+  fi
   # Configured every time (a no-op when nothing changed) so that a changed flag reaches an
   # existing build-asan. -O2 keeps the generator-heavy tests affordable; asserts stay on; -g1
-  # (line tables) is all a sanitizer stack needs and keeps the compile and link lean.
+  # (line tables) is all a sanitizer stack needs. The tests' own code is not instrumented
+  # (S4D_SANITIZE_TEST_CODE=OFF, tests/CMakeLists.txt): each call into the core still is.
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1" \
-    -DS4D_SANITIZE=ON -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
+    -DS4D_SANITIZE=ON -DS4D_SANITIZE_TEST_CODE=OFF -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
     >/tmp/sloper4d-asan-configure.log 2>&1 || { cat /tmp/sloper4d-asan-configure.log >&2; return 1; }
   # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
   # set where the label is set, with the reason. No test carries it today.
-  if [ "${S4D_ASAN_ALL:-0}" = 1 ]; then
+  if [ "${S4D_ASAN_SUBSET:-0}" != 1 ]; then
     ninja -C build-asan -j "${S4D_JOBS:-2}" || return 1
-    (cd build-asan && ctest --output-on-failure -j "$jobs" --timeout 1800 -LE no-asan)
+    # The longest tests start first (ctest orders by cost): the costs of an earlier run.
+    mkdir -p build-asan/Testing/Temporary
+    [ -f build-asan/Testing/Temporary/CTestCostData.txt ] ||
+      cp tests/sanitizers/asan_test_cost.txt build-asan/Testing/Temporary/CTestCostData.txt
+    (cd build-asan && ctest --output-on-failure -j "${S4D_ASAN_TEST_JOBS:-3}" --timeout 1800 -LE no-asan)
     return
   fi
   local modules="pointcloud pickle npz formats labels project"

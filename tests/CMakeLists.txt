@@ -1,5 +1,15 @@
 include(GoogleTest)
 
+# In the sanitizer tree (S4D_SANITIZE) the tests' own code may be compiled without the
+# instrumentation and only linked with the runtime: every call into the instrumented core is
+# still checked, and the tree builds in much less time (the tests are a third of its compile).
+option(S4D_SANITIZE_TEST_CODE "Instrument the tests' own code too in a S4D_SANITIZE tree" ON)
+if(S4D_SANITIZE AND NOT S4D_SANITIZE_TEST_CODE)
+  get_directory_property(_s4d_opts COMPILE_OPTIONS)
+  list(REMOVE_ITEM _s4d_opts -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${_s4d_opts}")
+endif()
+
 add_library(s4d_testsupport STATIC support/test_support.cpp)
 target_include_directories(s4d_testsupport PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(s4d_testsupport PRIVATE
