@@ -77,8 +77,7 @@ constexpr std::array<std::array<int, 4>, 6> kTetrahedra = {
 
 class TetMesher {
  public:
-  TetMesher(const TsdfVolume& volume, double voxel, TriangleMesh& mesh)
-      : volume_(volume), voxel_(voxel), mesh_(mesh) {}
+  TetMesher(double voxel, TriangleMesh& mesh) : voxel_(voxel), mesh_(mesh) {}
 
   void cube(std::int64_t x, std::int64_t y, std::int64_t z, const std::array<float, 8>& f) {
     for (int c = 0; c < 8; ++c) {
@@ -140,7 +139,6 @@ class TetMesher {
     emit(a, c, d, inside, outside);
   }
 
-  const TsdfVolume& volume_;
   double voxel_;
   TriangleMesh& mesh_;
   std::uint64_t key_[8];
@@ -152,7 +150,7 @@ class TetMesher {
 
 TriangleMesh TsdfVolume::extractMesh(JobContext& job) const {
   TriangleMesh mesh;
-  TetMesher mesher(*this, options_.voxelSize, mesh);
+  TetMesher mesher(options_.voxelSize, mesh);
   const float minWeight = options_.minWeight;
   std::size_t visited = 0;
   const std::size_t total = table_.size();
