@@ -68,6 +68,8 @@ std::vector<std::uint8_t> packRecords(const PointCloud& c, const PcdHeader& h) {
 // binary_compressed stores each field's values for all points one after another.
 std::vector<std::uint8_t> fieldMajor(const std::vector<std::uint8_t>& records, const PcdHeader& h) {
   std::vector<std::uint8_t> out(records.size());
+  // An empty cloud has no records, and offsetting their null data() would be undefined.
+  if (h.points == 0) return out;
   std::uint8_t* dst = out.data();
   for (const auto& f : h.fields) {
     const std::size_t b = f.bytes();
