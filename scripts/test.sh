@@ -7,9 +7,10 @@
 #                 longer runs on demand: scripts/fuzz.sh 300
 # One more stage runs as CI's separate step after this command (.ci/run), so that this command
 # stays within its 40-minute budget on 2 cores:
-#      sanitize   AddressSanitizer + UBSan (-O2 -g1) in build-asan/: the tests of every parser,
-#                 of the project store and the SIGKILL test; S4D_ASAN_ALL=1 runs the whole core
-#                 suite there instead. Run it here with S4D_STAGES="sanitize".
+#      sanitize   AddressSanitizer + UBSan (clang, -O2 -g1) in build-asan/: the whole core test
+#                 suite (every test but the GUI's), about 41 minutes on 2 cores;
+#                 S4D_ASAN_SUBSET=1 runs only the tests of every parser, of the project store and
+#                 the SIGKILL test. Run it here with S4D_STAGES="sanitize".
 # S4D_STAGES="build tests" picks the stages (default "setup build tests fuzz");
 # S4D_SKIP_STAGES="fuzz" skips some (for a quick local run).
 # Benchmarks are not run here: see scripts/bench.sh.
