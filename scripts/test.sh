@@ -10,7 +10,8 @@
 #      sanitize   AddressSanitizer + UBSan (clang, -O2 -g1) in build-asan/: the whole core test
 #                 suite (every test but the GUI's), about 41 minutes on 2 cores;
 #                 S4D_ASAN_SUBSET=1 runs only the tests of every parser, of the project store and
-#                 the SIGKILL test. Run it here with S4D_STAGES="sanitize".
+#                 the SIGKILL test; S4D_ASAN_GUI=1 adds the GUI tests (16 more minutes).
+#                 Run it here with S4D_STAGES="sanitize".
 # S4D_STAGES="build tests" picks the stages (default "setup build tests fuzz");
 # S4D_SKIP_STAGES="fuzz" skips some (for a quick local run).
 # Benchmarks are not run here: see scripts/bench.sh.
@@ -36,6 +37,10 @@ stage_sanitize() {
   if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang++' build-asan/CMakeCache.txt; then
     rm -rf build-asan
   fi
+  # S4D_ASAN_GUI=1 adds the widgets, the studio and the GUI tests (on demand: another 16
+  # minutes, more than CI's 90 leave beside the test command). The .deb test is not run there.
+  local gui=OFF exclude=no-asan
+  if [ "${S4D_ASAN_GUI:-0}" = 1 ]; then gui=ON exclude="no-asan|packaging"; fi
   # Configured every time (a no-op when nothing changed) so that a changed flag reaches an
   # existing build-asan. -O2 keeps the generator-heavy tests affordable; asserts stay on; -g1
   # (line tables) is all a sanitizer stack needs. The tests' own code is not instrumented
@@ -43,7 +48,7 @@ stage_sanitize() {
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1" \
-    -DS4D_SANITIZE=ON -DS4D_SANITIZE_TEST_CODE=OFF -DS4D_BUILD_GUI=OFF -DS4D_BUILD_BENCH=OFF \
+    -DS4D_SANITIZE=ON -DS4D_SANITIZE_TEST_CODE=OFF -DS4D_BUILD_GUI="$gui" -DS4D_BUILD_BENCH=OFF \
     >/tmp/sloper4d-asan-configure.log 2>&1 || { cat /tmp/sloper4d-asan-configure.log >&2; return 1; }
   # Label no-asan: for a test that measures time or speed (ASan makes code 2-5x slower),
   # set where the label is set, with the reason. No test carries it today.
@@ -53,7 +58,7 @@ stage_sanitize() {
     mkdir -p build-asan/Testing/Temporary
     [ -f build-asan/Testing/Temporary/CTestCostData.txt ] ||
       cp tests/sanitizers/asan_test_cost.txt build-asan/Testing/Temporary/CTestCostData.txt
-    (cd build-asan && ctest --output-on-failure -j "${S4D_ASAN_TEST_JOBS:-3}" --timeout 1800 -LE no-asan)
+    (cd build-asan && ctest --output-on-failure -j "${S4D_ASAN_TEST_JOBS:-3}" --timeout 1800 -LE "$exclude")
     return
   fi
   local modules="pointcloud pickle npz formats labels project"

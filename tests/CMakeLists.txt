@@ -66,24 +66,36 @@ endif()
 # liblsan's allocator is swapped in. S4D_GUI_TEST_ENV is what each GUI test's command sets.
 option(S4D_GUI_LEAK_CHECK "Run the GUI tests with LeakSanitizer preloaded" ON)
 set(S4D_GUI_TEST_ENV "")
+# Mesa's software GL driver is loaded with the first GL context and unloaded at exit, before
+# the leak check runs: its globals would vanish as roots and what they hold would be reported
+# as leaked. Preloaded, it stays mapped to the end.
+find_file(S4D_MESA_SWRAST_DRI swrast_dri.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib/dri NO_DEFAULT_PATH)
+set(s4d_gui_lsan_options
+    "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan_gui.supp:print_suppressions=0")
 if(S4D_BUILD_GUI AND S4D_GUI_LEAK_CHECK AND NOT S4D_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=liblsan.so
                   OUTPUT_VARIABLE s4d_lsan OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(s4d_lsan AND EXISTS "${s4d_lsan}")
     get_filename_component(s4d_lsan "${s4d_lsan}" REALPATH)
-    # Mesa's software GL driver is loaded with the first GL context and unloaded at exit,
-    # before the leak check runs: its globals would vanish as roots and what they hold would
-    # be reported as leaked. Preloaded, it stays mapped to the end.
-    find_file(S4D_MESA_SWRAST_DRI swrast_dri.so
-              PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib/dri NO_DEFAULT_PATH)
     if(S4D_MESA_SWRAST_DRI)
       string(APPEND s4d_lsan " ${S4D_MESA_SWRAST_DRI}")
     endif()
-    set(S4D_GUI_TEST_ENV "LD_PRELOAD=${s4d_lsan}"
-        "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizers/lsan_gui.supp:print_suppressions=0")
+    set(S4D_GUI_TEST_ENV "LD_PRELOAD=${s4d_lsan}" "${s4d_gui_lsan_options}")
   else()
     message(WARNING "liblsan not found (Debian: liblsan0): GUI tests run without the leak check")
   endif()
+elseif(S4D_BUILD_GUI AND S4D_SANITIZE AND S4D_MESA_SWRAST_DRI)
+  # ASan's own leak check runs at exit. gcc's ASan runtime is a shared library and must come
+  # first in the preload list; clang's is linked into each executable.
+  set(s4d_preload "${S4D_MESA_SWRAST_DRI}")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE s4d_asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(s4d_asan "${s4d_asan}" REALPATH)
+    set(s4d_preload "${s4d_asan} ${s4d_preload}")
+  endif()
+  set(S4D_GUI_TEST_ENV "LD_PRELOAD=${s4d_preload}" "${s4d_gui_lsan_options}")
 endif()
 
 if(S4D_BUILD_GUI)
