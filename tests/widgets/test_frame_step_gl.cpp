@@ -87,10 +87,8 @@ void printSlowEvents(const char* what) {
   std::vector<test::ProfilingApplication::SlowEvent> slow = profilingApp()->slowEvents();
   std::sort(slow.begin(), slow.end(),
             [](const auto& a, const auto& b) { return a.wallMs > b.wallMs; });
-  QString text = QString("%1: %2 GUI-thread stalls of %3 ms or more")
-                     .arg(what)
-                     .arg(slow.size())
-                     .arg(kStallMs);
+  QString text =
+      QString("%1: %2 GUI-thread stalls of %3 ms or more").arg(what).arg(slow.size()).arg(kStallMs);
   for (std::size_t i = 0; i < slow.size() && i < 12; ++i)
     text += QString("; %1 at %2 s: %3 ms wall, %4 ms CPU")
                 .arg(QString::fromStdString(slow[i].key))
@@ -443,6 +441,21 @@ class FrameStepGlTest : public QObject {
     QSignalSpy lidarShown(w.sequenceView(), &app::SequenceViewController::lidarFrameShown);
     QSignalSpy videoShown(w.sequenceView(), &app::SequenceViewController::videoFrameShown);
     DrawCounter drawn(w.viewport());
+    // The points each 3D draw starts with: the scrub's first draw has no timed moving draw
+    // to go by, so it draws the starting budget (drawn at the ceiling, it was the stall).
+    struct DrawPoints {
+      app::MainWindow* w;
+      std::vector<std::size_t> points;
+    } drawPoints{&w, {}};
+    vtkNew<vtkCallbackCommand> onDraw;
+    onDraw->SetClientData(&drawPoints);
+    onDraw->SetCallback([](vtkObject*, unsigned long, void* d, void*) {
+      auto* x = static_cast<DrawPoints*>(d);
+      x->points.push_back(drawnPoints(*x->w));
+    });
+    vtkRenderWindow* renderWindow = w.viewport()->renderWindow();
+    const unsigned long drawObserver = renderWindow->AddObserver(vtkCommand::StartEvent, onDraw);
+    const std::size_t firstBudget = layers->interactionDetail()->budget();
     const double gui0 = cpuMs(CLOCK_THREAD_CPUTIME_ID);
     clock.start();
     stall.start();
@@ -453,7 +466,18 @@ class FrameStepGlTest : public QObject {
     mouse.stop();
     profilingApp()->stopSlowLog();
     stall.stop();
+    renderWindow->RemoveObserver(drawObserver);
     printSlowEvents("scrub");
+    QString firstDraws;
+    for (std::size_t i = 0; i < drawPoints.points.size() && i < 6; ++i)
+      firstDraws += QString(" %1").arg(drawPoints.points[i]);
+    qInfo("scrub: points of the first 3D draws:%s (starting budget %zu)", qPrintable(firstDraws),
+          firstBudget);
+    QVERIFY(!drawPoints.points.empty());
+    QVERIFY2(drawPoints.points.front() <= firstBudget,
+             qPrintable(QString("the scrub's first draw drew %1 points, starting budget %2")
+                            .arg(drawPoints.points.front())
+                            .arg(firstBudget)));
     printThreadCpu("scrub", threads0, test::threadCpuByName());
     const double wallMs = clock.nsecsElapsed() * 1e-6;
     const double guiMs = cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;

@@ -105,8 +105,10 @@ class SceneLayersGlTest : public QObject {
     QCOMPARE(adaptedBudget(o, 100000, 100000, 1.0), std::size_t{150000});  // capped
     QCOMPARE(adaptedBudget(o, 30000, 30000, 300.0), std::size_t{20000});   // floored
     QCOMPARE(adaptedBudget(o, 40000, 0, 50.0), std::size_t{40000});        // nothing timed
+    QCOMPARE(s4d::ui::startingBudget(o), std::size_t{20000});  // untimed: from the floor
     o.targetDrawMs = 0;
     QCOMPARE(adaptedBudget(o, 40000, 40000, 500.0), std::size_t{150000});  // fixed budget
+    QCOMPARE(s4d::ui::startingBudget(o), std::size_t{150000});
 
     View v;
     QVERIFY(QTest::qWaitForWindowExposed(&v.window));
@@ -128,6 +130,21 @@ class SceneLayersGlTest : public QObject {
     QCOMPARE(layer.drawnCount(), std::size_t{3401});  // every 3rd
     layer.setDrawLimit(0);
     QCOMPARE(layer.drawnCount(), std::size_t{10201});
+
+    // A view's first moving draw (a scrub's first composite) is thinned to the floor, not
+    // the ceiling: no draw was timed yet. The timed draw then sets the budget.
+    s4d::ui::InteractionDetailOptions f;
+    f.pointBudget = 10000;
+    f.minPointBudget = 2000;
+    s4d::ui::InteractionDetail detail(v.vp, f);
+    detail.addLayer(&layer);
+    QCOMPARE(layer.drawnCount(), std::size_t{10201});  // at rest: all of them
+    detail.moved();
+    QCOMPARE(detail.budget(), std::size_t{2000});
+    QCOMPARE(layer.drawnCount(), std::size_t{1701});  // every 6th of 10201
+    v.vp->requestRender();
+    QTRY_VERIFY_WITH_TIMEOUT(detail.lastDrawMs() >= 0, 10000);
+    QCOMPARE(detail.budget(), adaptedBudget(f, 2000, 1701, detail.lastDrawMs()));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 

@@ -39,6 +39,14 @@ std::size_t adaptedBudget(const InteractionDetailOptions& options, std::size_t c
   return std::clamp(static_cast<std::size_t>(std::min(next, 1e12)), options.minPointBudget, hi);
 }
 
+std::size_t startingBudget(const InteractionDetailOptions& options) {
+  // No moving draw timed yet: the first one (a scrub's or step's first composite) would
+  // otherwise draw the whole ceiling, on software GL a stall of over 100 ms; from the floor
+  // the timed draws raise the budget within a few draws where the machine is fast.
+  if (options.targetDrawMs <= 0) return options.pointBudget;
+  return std::min(options.minPointBudget, options.pointBudget);
+}
+
 InteractionDetailOptions restBudgetOptions(const InteractionDetailOptions& options) {
   InteractionDetailOptions rest = options;
   rest.pointBudget = options.restPointBudget;
@@ -51,7 +59,7 @@ InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetail
     : viewport_(viewport), options_(options), restTimer_(new QTimer(this)) {
   restTimer_->setSingleShot(true);
   connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::onRestTimer);
-  budget_ = options_.pointBudget;
+  budget_ = startingBudget(options_);
   restBudget_ = options_.restPointBudget;
   watchCamera();
   if (vtkRenderWindow* window = viewport_->renderWindow())
@@ -150,7 +158,7 @@ void InteractionDetail::removeLayer(PointCloudLayer* layer) {
 
 void InteractionDetail::setOptions(const InteractionDetailOptions& options) {
   options_ = options;
-  budget_ = options_.pointBudget;
+  budget_ = startingBudget(options_);
   restBudget_ = options_.restPointBudget;
   applyLimits(moving_ ? budget_ : restBudget_);
 }

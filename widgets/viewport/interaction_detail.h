@@ -24,7 +24,7 @@ class ViewportWidget;
 
 struct InteractionDetailOptions {
   std::size_t pointBudget = 150'000;    // points drawn in all while moving, at most
-  std::size_t minPointBudget = 20'000;  // the adaptive budget never goes below this
+  std::size_t minPointBudget = 20'000;  // the adaptive budget starts here, never goes below
   // Each moving draw is timed (render start until shown); the budget follows so that one
   // draw takes about this long on this machine now (0: a fixed budget of pointBudget).
   double targetDrawMs = 30;
@@ -36,6 +36,10 @@ struct InteractionDetailOptions {
   std::size_t minRestPointBudget = 150'000;
   double targetRestDrawMs = 90;
 };
+
+// The moving budget before any moving draw was timed: the floor, minPointBudget (at most
+// pointBudget), or pointBudget when the budget is fixed (targetDrawMs 0).
+std::size_t startingBudget(const InteractionDetailOptions& options);
 
 // The rest level's budget bounds as moving-budget options (for adaptedBudget).
 InteractionDetailOptions restBudgetOptions(const InteractionDetailOptions& options);
