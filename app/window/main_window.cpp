@@ -34,6 +34,7 @@
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
+#include "widgets/common/steady_label.h"
 #include "widgets/panels/inspector_panel.h"
 #include "widgets/panels/layer_panel.h"
 #include "widgets/panels/log_panel.h"
@@ -84,14 +85,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     plots->raise();
   }
   statusBar()->addPermanentWidget(new JobStatusWidget(jobs_, this));
-  frameLabel_ = new QLabel(this);
+  frameLabel_ = new ui::SteadyLabel(this);
+  frameLabel_->setObjectName("frameReadout");
   statusBar()->addPermanentWidget(frameLabel_);
   projectLabel_ = new QLabel(tr("no project"), this);
   projectLabel_->setObjectName("projectState");
   statusBar()->addPermanentWidget(projectLabel_);
   onProjectChanged();
   connect(playback_, &ui::PlaybackController::currentFrameChanged, this, [this](int f, double t) {
-    frameLabel_->setText(
+    frameLabel_->setSteadyText(
         tr("frame %1 / %2   t = %3 s").arg(f).arg(playback_->frameCount()).arg(t, 0, 'f', 3));
   });
   connect(videoPane_, &ui::VideoPane::pixelHovered, this, [this](QPointF p, QColor c) {

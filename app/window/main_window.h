@@ -21,6 +21,7 @@ class TimelineWidget;
 class InspectorPanel;
 class PlaybackController;
 class LogPanel;
+class SteadyLabel;
 }  // namespace s4d::ui
 
 namespace s4d::app {
@@ -85,7 +86,7 @@ class MainWindow : public QMainWindow {
   SequenceViewController* sequenceView_ = nullptr;
   ReviewPanesController* reviewPanes_ = nullptr;
   QMenu* recentMenu_ = nullptr;
-  QLabel* frameLabel_ = nullptr;
+  ui::SteadyLabel* frameLabel_ = nullptr;  // changes every step: never relayouts the window
   QLabel* projectLabel_ = nullptr;
   std::unique_ptr<ProjectSession> project_;
   QString projectOverride_;

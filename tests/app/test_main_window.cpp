@@ -1,7 +1,7 @@
 // The studio's main window, offscreen with no display: open a generated sequence, step the
 // timeline, check that the LiDAR layer, the video pane and the inspector follow the
 // playhead, open the shortcut sheet, refuse a conflicting shortcut, fail clearly on a bad
-// folder, close.
+// folder, close; a step lays out no dock again.
 #include <QAction>
 #include <QApplication>
 #include <QDockWidget>
@@ -17,12 +17,15 @@
 #include "app/project/project_session.h"
 #include "app/window/action_registry.h"
 #include "app/window/main_window.h"
+#include "app/window/review_panes_controller.h"
+#include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
 #include "core/video/video_reader.h"
 #include "test_support.h"
+#include "widgets/common/steady_label.h"
 #include "widgets/layers/point_cloud_layer.h"
 #include "widgets/panels/inspector_panel.h"
 #include "widgets/timeline/playback_controller.h"
@@ -31,6 +34,28 @@
 #include "widgets/viewport/viewport_widget.h"
 
 using namespace s4d;
+
+namespace {
+
+// Counts the window's layout requests and the QPropertyAnimations that end (each deletes
+// itself later): a QMainWindow laid out again animates every dock's geometry.
+class LayoutWatch : public QObject {
+ public:
+  explicit LayoutWatch(QWidget* window) : window_(window) {}
+  int windowLayouts = 0, animations = 0;
+
+ protected:
+  bool eventFilter(QObject* o, QEvent* e) override {
+    if (e->type() == QEvent::LayoutRequest && o == window_) ++windowLayouts;
+    if (e->type() == QEvent::DeferredDelete && o->inherits("QPropertyAnimation")) ++animations;
+    return false;
+  }
+
+ private:
+  QWidget* window_;
+};
+
+}  // namespace
 
 class MainWindowTest : public QObject {
   Q_OBJECT
@@ -106,6 +131,41 @@ class MainWindowTest : public QObject {
     w.actions()->action("play.end")->trigger();
     QCOMPARE(w.playback()->currentFrame(), w.playback()->frameCount() - 1);
     w.close();
+  }
+
+  // A step changes what the panes show, never their sizes: the window must not lay its
+  // docks out again (the status bar's frame readout, a QLabel sized by its text, did so on
+  // every step, and each time Qt made a QPropertyAnimation per dock: 14 a step).
+  void steppingLaysOutNoDockAgain() {
+    app::MainWindow w;
+    w.resize(1200, 800);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy extras(w.reviewPanes(), &app::ReviewPanesController::extrasLoaded);
+    QSignalSpy loaded(w.sequenceView()->sceneLayers(), &app::SceneLayersController::dataLoaded);
+    w.openSequence(seq_);
+    QVERIFY(extras.count() > 0 || extras.wait(60000));
+    QVERIFY(loaded.count() > 0 || loaded.wait(60000));
+    w.playback()->setCurrentFrame(10);  // two-digit frames from here on
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 10, 10000);
+    QTest::qWait(300);  // what the opening laid out has settled
+    LayoutWatch watch(&w);
+    qApp->installEventFilter(&watch);
+    for (int f = 11; f <= 20; ++f) {
+      w.actions()->action("play.next")->trigger();
+      QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), f, 10000);
+      QTRY_COMPARE_WITH_TIMEOUT(w.videoPane()->frameIndex(),
+                                w.sequenceView()->videoFrameForCurrentTime(), 10000);
+    }
+    QTest::qWait(100);  // posted layout requests and deferred deletes delivered
+    qApp->removeEventFilter(&watch);
+    QCOMPARE(watch.windowLayouts, 0);
+    QCOMPARE(watch.animations, 0);
+    // The readout shows the whole frame and time.
+    auto* readout = w.findChild<ui::SteadyLabel*>("frameReadout");
+    QVERIFY(readout);
+    QVERIFY(readout->text().startsWith(QString("frame 20 / %1").arg(w.playback()->frameCount())));
+    QVERIFY(readout->width() >= readout->sizeHint().width());
   }
 
   void bookmarksAreUndoableAndSurviveARestart() {
