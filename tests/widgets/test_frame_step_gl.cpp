@@ -441,8 +441,9 @@ class FrameStepGlTest : public QObject {
     QSignalSpy lidarShown(w.sequenceView(), &app::SequenceViewController::lidarFrameShown);
     QSignalSpy videoShown(w.sequenceView(), &app::SequenceViewController::videoFrameShown);
     DrawCounter drawn(w.viewport());
-    // The points each 3D draw starts with: the scrub's first draw has no timed moving draw
-    // to go by, so it draws the starting budget (drawn at the ceiling, it was the stall).
+    // The points each 3D draw starts with. The scrub's first draw keeps to the budget the
+    // earlier moving draws left (the window's open was the first, its time swollen by the
+    // uploads): with the budget starting at its ceiling it was the scrub's longest stall.
     struct DrawPoints {
       app::MainWindow* w;
       std::vector<std::size_t> points;
