@@ -57,6 +57,8 @@ const std::vector<Field>& fields() {
       S4D_REAL("w_penetration", wPenetration),
       S4D_REAL("penetration_band", penetrationBand),
       S4D_REAL("contact_radius", contactRadius),
+      S4D_INT("lift_sunk_feet", liftSunkFeet),
+      S4D_INT("lift_half_window", liftHalfWindow),
       S4D_INT("iterations", iterations),
       S4D_INT("outer_rounds", outerRounds),
       S4D_INT("threads", threads),
@@ -94,6 +96,8 @@ void FitOptions::check() const {
   require(initFromPoints == 0 || initFromPoints == 1, "init_from_points must be 0 or 1");
   require(poseRounds >= 0 && poseRounds <= 100, "pose_rounds must be in [0, 100]");
   require(stableFootWindow >= 1 && stableFootWindow <= 20, "stable_foot_window must be in [1, 20]");
+  require(liftSunkFeet == 0 || liftSunkFeet == 1, "lift_sunk_feet must be 0 or 1");
+  require(liftHalfWindow >= 0 && liftHalfWindow <= 50, "lift_half_window must be in [0, 50]");
   require(threads >= 0 && threads <= 256, "threads must be in [0, 256]");
 }
 

@@ -82,6 +82,16 @@ struct FitOptions {
   // At w_penetration 1 it changed neither figure on seed 1 (G-MPJPE 16.4 mm either way).
   double penetrationBand = 0.05;
   double contactRadius = 0.3;  // metres: scene points farther from a foot are ignored
+  // 1: after the solve, each frame is raised by how deep its foot vertices sit under their
+  // level of the scene map (within penetrationBand; floor_lift.h); the pose and the
+  // horizontal fit are kept. 16 s seeds 1 / 2 / 3: penetration 1.1 / 0.8 / 0.5 mm -> 0.4 /
+  // 0.4 / 0.3 (IMU 0.6 / 0.7 / 1.2) for G-MPJPE 11.0 / 10.3 / 9.7 -> 11.0 / 11.4 / 10.0 mm
+  // (measured).
+  int liftSunkFeet = 1;
+  // Frames: the lift is dilated and averaged over +-this many frames, so it is smooth and
+  // never below a frame's own depth. 0 by default: 1 and 2 cost G-MPJPE (12.0 / 12.7 /
+  // 10.4 and 13.0 / 13.8 / 10.8 mm on those seeds) for 0.1-0.2 mm less penetration.
+  int liftHalfWindow = 0;
 
   // --- Solver.
   int iterations = 15;  // Ceres iterations per outer round

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/base/error.h"
 
@@ -57,22 +58,24 @@ std::int64_t SceneIndex::nearest(const Eigen::Vector3d& p, double radius) const 
   return best;
 }
 
-std::optional<ScenePlane> SceneIndex::localPlane(const Eigen::Vector3d& p, double radius) const {
+std::optional<ScenePlane> SceneIndex::planeNear(const Eigen::Vector3d& p, double radius,
+                                                std::size_t maxNeighbours, double levelBand,
+                                                bool throughMean) const {
   const std::int64_t n = nearest(p, radius);
   if (n < 0) return std::nullopt;
   const Eigen::Vector3d q = points_[n].cast<double>();
   // Neighbours of the nearest point, closest first (a fixed small count keeps it local).
-  constexpr std::size_t kMax = 16;
   const double r = std::min(radius, 0.15);
   std::vector<std::pair<double, std::uint32_t>> near;
   forEachNear(q, r, [&](std::uint32_t i) {
-    const double d2 = (points_[i].cast<double>() - q).squaredNorm();
-    if (d2 <= r * r) near.emplace_back(d2, i);
+    const Eigen::Vector3d e = points_[i].cast<double>() - q;
+    if (e.squaredNorm() <= r * r && std::abs(e.z()) <= levelBand)
+      near.emplace_back(e.squaredNorm(), i);
   });
   if (near.size() < 3) return std::nullopt;
-  if (near.size() > kMax) {
-    std::nth_element(near.begin(), near.begin() + kMax, near.end());
-    near.resize(kMax);
+  if (near.size() > maxNeighbours) {
+    std::nth_element(near.begin(), near.begin() + static_cast<long>(maxNeighbours), near.end());
+    near.resize(maxNeighbours);
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& [d, i] : near) mean += points_[i].cast<double>();
@@ -86,9 +89,20 @@ std::optional<ScenePlane> SceneIndex::localPlane(const Eigen::Vector3d& p, doubl
   Eigen::Vector3d normal = eig.eigenvectors().col(0);
   if (normal.z() < 0) normal = -normal;
   ScenePlane plane;
-  plane.point = q;  // the mean may sit between two levels (a kerb, a step)
+  plane.point = throughMean ? mean : q;
   plane.normal = normal.normalized();
   return plane;
+}
+
+std::optional<ScenePlane> SceneIndex::localPlane(const Eigen::Vector3d& p, double radius) const {
+  // Through the nearest point: the mean of all neighbours may sit between two levels (a
+  // kerb, a step).
+  return planeNear(p, radius, 16, std::numeric_limits<double>::infinity(), false);
+}
+
+std::optional<ScenePlane> SceneIndex::levelPlane(const Eigen::Vector3d& p, double radius,
+                                                 double levelBand) const {
+  return planeNear(p, radius, 32, levelBand, true);
 }
 
 }  // namespace s4d::fit

@@ -31,11 +31,20 @@ class SceneIndex {
   // Plane through the neighbours (at most 16 within `radius`) of the nearest point to p;
   // nullopt when fewer than 3 neighbours are found.
   std::optional<ScenePlane> localPlane(const Eigen::Vector3d& p, double radius) const;
+  // The level surface under p with the points' noise averaged out: the neighbours (at most
+  // 32 within `radius`, capped at 0.15 m) of the nearest point whose heights are within
+  // `levelBand` of its own (a step's other tread is not averaged in), and the plane through
+  // their mean. nullopt when fewer than 3 are found.
+  std::optional<ScenePlane> levelPlane(const Eigen::Vector3d& p, double radius,
+                                       double levelBand) const;
 
  private:
   using Key = std::int64_t;
   Key keyOf(int x, int y, int z) const;
   Eigen::Vector3i cellOf(const Eigen::Vector3d& p) const;
+  std::optional<ScenePlane> planeNear(const Eigen::Vector3d& p, double radius,
+                                      std::size_t maxNeighbours, double levelBand,
+                                      bool throughMean) const;
   template <typename Visit>
   void forEachNear(const Eigen::Vector3d& p, double radius, Visit&& visit) const;
 

@@ -10,6 +10,7 @@
 
 #include "core/body/lbs.h"
 #include "core/fit/fit_residuals.h"
+#include "core/fit/floor_lift.h"
 #include "core/fit/frame_geometry.h"
 #include "core/fit/points_init.h"
 #include "core/fit/pose_chain.h"
@@ -394,6 +395,30 @@ Eigen::Vector3d logRotation(const Eigen::Matrix3d& r) {
   return aa.angle() * aa.axis();
 }
 
+// Raises each solved frame until its foot vertices are out of the scene floor (floor_lift.h).
+void liftSunkFeet(const FitInput& input, const BodyGeometry& g, const PoseLayout& layout,
+                  const FitOptions& o, Variables& v) {
+  if (!input.scene || input.scene->size() == 0) return;
+  FloorLiftOptions lo;
+  lo.radius = o.contactRadius;
+  lo.band = o.penetrationBand;
+  lo.halfWindow = o.liftHalfWindow;
+  const int n = static_cast<int>(v.x.size());
+  std::vector<double> depths(n, 0.0);
+  std::vector<Eigen::Vector3d> feet;
+  for (int i = 0; i < n; ++i) {
+    const FrameGeometry& fg = g.frames[i];
+    const FramePlacer place(g, layout, fg, v.x[i], v.posed() ? &v.q[i] : nullptr);
+    feet.clear();
+    for (int s = 0; s < 4; ++s)
+      for (std::size_t k = 0; k < fg.footOffsets[s].size(); ++k)
+        feet.push_back(place.point(fg.footJoints[s][k], fg.footOffsets[s][k]));
+    depths[i] = sunkDepth(*input.scene, feet, lo);
+  }
+  const std::vector<double> lift = smoothLift(depths, lo.halfWindow);
+  for (int i = 0; i < n; ++i) v.x[i][5] += lift[i];
+}
+
 }  // namespace
 
 FitResult fitSegment(const FitInput& input, int first, int last, const FitOptions& options,
@@ -447,6 +472,7 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
     result.iterations += static_cast<int>(summary.iterations.size());
     if (round + 1 == options.outerRounds) result.final = rp.evaluate();
   }
+  if (options.liftSunkFeet) liftSunkFeet(input, g, layout, options, v);
   result.poses.resize(n);
   result.trans.resize(n);
   result.frameDataRms.resize(n);

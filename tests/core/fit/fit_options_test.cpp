@@ -47,6 +47,12 @@ TEST(FitOptions, CheckRefusesBadValues) {
   o = {};
   o.robustScale = std::nan("");
   EXPECT_THROW(o.check(), InvalidArgument);
+  o = {};
+  o.liftSunkFeet = 2;
+  EXPECT_THROW(o.check(), InvalidArgument);
+  o = {};
+  o.liftHalfWindow = -1;
+  EXPECT_THROW(o.check(), InvalidArgument);
 }
 
 TEST(FitPreset, RoundTripKeepsEveryField) {

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -151,6 +152,18 @@ Figures measure(const fs::path& seq, const FitOptions& options) {
         "stable sole; fit - truth z %.1f mm mean\n",
         sumFit / n, sumDeeper / n, sumStable / n, 1000 * sumDz / n);
   }
+  // Vertical jitter of the pelvis (RMS second difference, mm per frame squared): the lift of
+  // sunk feet (floor_lift.h) moves frames up one by one and must not shake the motion.
+  const auto jitter = [](const std::vector<Eigen::Vector3d>& t) {
+    double sum = 0;
+    for (std::size_t i = 2; i < t.size(); ++i) {
+      const double a = t[i].z() - 2 * t[i - 1].z() + t[i - 2].z();
+      sum += a * a;
+    }
+    return t.size() > 2 ? 1000 * std::sqrt(sum / double(t.size() - 2)) : 0.0;
+  };
+  std::printf("  pelvis z jitter mm/frame^2: IMU %.2f fit %.2f truth %.2f\n", jitter(imuTrans),
+              jitter(fit.trans), jitter(truth.trans));
   std::printf("G-MPJPE mm: IMU %.1f  fit %.1f  ICP %.1f | fit %.2f s, ICP %.2f s\n", fig.imu,
               fig.fit, fig.icp, fig.fitSeconds, fig.icpSeconds);
   feet("IMU", fig.imuFeet);

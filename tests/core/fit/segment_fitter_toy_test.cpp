@@ -142,9 +142,9 @@ TEST(SegmentFitterToy, CancelDuringIterations) {
   EXPECT_GE(job.fitting(), 1);
 }
 
-// The penetration hinge (w_penetration): a body walking 3 cm under a flat floor, with no
-// human points and no stable feet (1 m/s), is pushed up onto the floor with it and not
-// without it.
+// The penetration hinge (w_penetration) and the lift after the solve (lift_sunk_feet): a body
+// walking 3 cm under a flat floor, with no human points and no stable feet (1 m/s), is pushed
+// up onto the floor by either and stays sunk with neither.
 TEST(SegmentFitterToy, PenetrationHingeLiftsSunkFeet) {
   FitInput in = walkingInput(12, 1.0, 0.05);
   std::vector<Eigen::Vector3f> floor;
@@ -174,10 +174,24 @@ TEST(SegmentFitterToy, PenetrationHingeLiftsSunkFeet) {
     for (std::size_t i = 0; i < r.size(); ++i) sum += lowest(r.poses[i], r.trans[i]);
     return sum / r.size();
   };
+  o.liftSunkFeet = 0;
   o.wPenetration = 0;
-  EXPECT_NEAR(meanLowest(fitSegment(in, 0, 11, o, job)), -0.03, 0.005);
+  const FitResult sunk = fitSegment(in, 0, 11, o, job);
+  EXPECT_NEAR(meanLowest(sunk), -0.03, 0.005);
   o.wPenetration = 10;
   EXPECT_NEAR(meanLowest(fitSegment(in, 0, 11, o, job)), 0.0, 0.005);
+  // The lift after the solve (the default) raises each frame out of the floor instead, and
+  // changes nothing else: the same pose and horizontal position as the sunk fit.
+  o.wPenetration = 0;
+  o.liftSunkFeet = 1;
+  const FitResult lifted = fitSegment(in, 0, 11, o, job);
+  EXPECT_NEAR(meanLowest(lifted), 0.0, 0.002);
+  for (std::size_t i = 0; i < lifted.size(); ++i) {
+    for (int k = 0; k < 72; ++k) EXPECT_NEAR(lifted.poses[i][k], sunk.poses[i][k], 1e-9);
+    EXPECT_NEAR(lifted.trans[i].x(), sunk.trans[i].x(), 1e-9);
+    EXPECT_NEAR(lifted.trans[i].y(), sunk.trans[i].y(), 1e-9);
+    EXPECT_NEAR(lifted.trans[i].z() - sunk.trans[i].z(), 0.03, 0.005);
+  }
 }
 
 // The no-slip term: a standing body whose IMU translation slides at 0.1 m/s (the feet slide
