@@ -2,15 +2,15 @@
 // Test-only measurement of where the GUI thread spends its CPU time: an application whose
 // notify() charges each event's thread CPU time (exclusive of nested events) to
 // "<receiver class>:<event type>", and an event-loop stall meter (the longest gap between
-// the runs of a 0 ms timer). Nothing here is asserted as a timing: tests print the figures.
+// the runs of a 2 ms timer). Nothing here is asserted as a timing: tests print the figures.
 #include <time.h>
 #include <unistd.h>
 
 #include <QApplication>
 #include <QDir>
-#include <QFile>
 #include <QElapsedTimer>
 #include <QEvent>
+#include <QFile>
 #include <QMetaEnum>
 #include <QThread>
 #include <QTimer>
@@ -51,9 +51,8 @@ inline std::map<std::string, double> threadCpuByName() {
     const QList<QByteArray> fields = stat.mid(close + 2).split(' ');
     if (fields.size() < 13) continue;
     const double ms = (fields[11].toDouble() + fields[12].toDouble()) * 1000.0 / ticksPerMs;
-    const std::string name = tid.toStdString() == self
-                                 ? "GUI"
-                                 : stat.mid(open + 1, close - open - 1).toStdString();
+    const std::string name =
+        tid.toStdString() == self ? "GUI" : stat.mid(open + 1, close - open - 1).toStdString();
     byName[name] += ms;
   }
   return byName;
@@ -136,8 +135,8 @@ class ProfilingApplication : public QApplication {
     std::string key =
         std::string(receiver->metaObject()->className()) + ":" + eventName(event->type());
     ++depth_;
-    const bool result = profiling_ ? notifyProfiled(receiver, event, key)
-                                   : QApplication::notify(receiver, event);
+    const bool result =
+        profiling_ ? notifyProfiled(receiver, event, key) : QApplication::notify(receiver, event);
     --depth_;
     lastOuterEndMs_ = slowClock_.nsecsElapsed() * 1e-6;
     if (lastOuterEndMs_ - t0 >= slowThresholdMs_)
@@ -159,11 +158,15 @@ class ProfilingApplication : public QApplication {
   std::vector<double> stack_;  // nested time of each event being delivered
 };
 
-// The longest time the event loop did not come round to a 0 ms timer (the GUI's freeze).
+// The longest time the event loop did not come round to a 2 ms timer (the GUI's freeze, to
+// within 2 ms). Not a 0 ms timer: that keeps the GUI thread spinning through the event loop
+// (about 100k turns a second), on a core the software rasterizer's threads, which each
+// window composite waits for, then cannot use; the studio itself never spins.
 class StallMeter {
  public:
   StallMeter() {
-    timer_.setInterval(0);
+    timer_.setTimerType(Qt::PreciseTimer);
+    timer_.setInterval(2);
     QObject::connect(&timer_, &QTimer::timeout, [this] {
       const double now = clock_.nsecsElapsed() * 1e-6;
       longest_ = std::max(longest_, now - last_);

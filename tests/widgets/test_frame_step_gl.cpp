@@ -420,9 +420,13 @@ class FrameStepGlTest : public QObject {
     QVERIFY(times.size() > 20);
     const double begin = times.front(), end = times.back();
     const double seconds = qEnvironmentVariableIntValue("S4D_MEASURE") ? 10.0 : 3.0;
-    // The opened window's first full-detail draw is not part of the scrub.
-    QTRY_VERIFY_WITH_TIMEOUT(
-        w.sequenceView()->shownLidarFrame() == 0 && !w.viewport()->renderPending(), 30000);
+    // The opened window's first full-detail draw is not part of the scrub: the open is a
+    // move, and its rest draw comes restMs after it (later while the first video frame is
+    // on its way).
+    QTRY_VERIFY_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame() == 0 &&
+                                 !layers->interactionDetail()->moving() &&
+                                 !w.viewport()->renderPending(),
+                             30000);
     QTest::qWait(200);
     ui::TimelineWidget* timeline = w.timeline();
     test::StallMeter stall;

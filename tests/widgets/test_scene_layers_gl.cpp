@@ -198,6 +198,18 @@ class SceneLayersGlTest : public QObject {
     QCOMPARE(adaptedBudget(restBudgetOptions(d), 300000, 300000, 180.0), std::size_t{225000});
     QCOMPARE(adaptedBudget(restBudgetOptions(d), 150000, 150000, 900.0), std::size_t{150000});
     QCOMPARE(adaptedBudget(restBudgetOptions(d), 300000, 300000, 10.0), std::size_t{300000});
+    QCOMPARE(s4d::ui::startingRestBudget(d), std::size_t{150000});  // untimed: from the floor
+    {
+      s4d::ui::InteractionDetailOptions fixed = d;
+      fixed.targetRestDrawMs = 0;
+      QCOMPARE(s4d::ui::startingRestBudget(fixed), std::size_t{300000});
+      fixed = d;
+      fixed.restPointBudget = 0;  // every point at rest
+      QCOMPARE(s4d::ui::startingRestBudget(fixed), std::size_t{0});
+      fixed = d;
+      fixed.restPointBudget = 100000;  // a floor above the ceiling: the ceiling
+      QCOMPARE(s4d::ui::startingRestBudget(fixed), std::size_t{100000});
+    }
 
     View v;
     QVERIFY(QTest::qWaitForWindowExposed(&v.window));
@@ -243,6 +255,15 @@ class SceneLayersGlTest : public QObject {
     o.restPointBudget = 0;  // no rest budget: every point at rest
     detail.setOptions(o);
     QCOMPARE(layer.drawnCount(), layer.pointCount());
+
+    // The adaptive rest budget (the studio's): before any rest draw was timed a fresh view
+    // draws its floor, not the 300k ceiling.
+    s4d::ui::PointCloudLayer dense(v.vp->renderer(), "dense");
+    dense.setCloud(grid(0.004f), 1);  // 251001 points
+    s4d::ui::InteractionDetail adaptive(v.vp, d);
+    adaptive.addLayer(&dense);
+    QVERIFY2(dense.drawnCount() <= 150000 && dense.drawnCount() >= 75000,
+             qPrintable(QString("%1 points at rest").arg(dense.drawnCount())));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 

@@ -47,6 +47,14 @@ std::size_t startingBudget(const InteractionDetailOptions& options) {
   return std::min(options.minPointBudget, options.pointBudget);
 }
 
+std::size_t startingRestBudget(const InteractionDetailOptions& options) {
+  // The same for the rest level: a window's first rest draws (the sequence just opened) at
+  // the 300k ceiling took about 300 ms on software GL with 135k-point frames, where 150k
+  // points take about 65 ms; timed rest draws raise it where the machine is faster.
+  if (options.targetRestDrawMs <= 0 || options.restPointBudget == 0) return options.restPointBudget;
+  return std::min(options.minRestPointBudget, options.restPointBudget);
+}
+
 InteractionDetailOptions restBudgetOptions(const InteractionDetailOptions& options) {
   InteractionDetailOptions rest = options;
   rest.pointBudget = options.restPointBudget;
@@ -60,7 +68,7 @@ InteractionDetail::InteractionDetail(ViewportWidget* viewport, InteractionDetail
   restTimer_->setSingleShot(true);
   connect(restTimer_, &QTimer::timeout, this, &InteractionDetail::onRestTimer);
   budget_ = startingBudget(options_);
-  restBudget_ = options_.restPointBudget;
+  restBudget_ = startingRestBudget(options_);
   watchCamera();
   if (vtkRenderWindow* window = viewport_->renderWindow())
     renderObserver_ =
@@ -159,7 +167,7 @@ void InteractionDetail::removeLayer(PointCloudLayer* layer) {
 void InteractionDetail::setOptions(const InteractionDetailOptions& options) {
   options_ = options;
   budget_ = startingBudget(options_);
-  restBudget_ = options_.restPointBudget;
+  restBudget_ = startingRestBudget(options_);
   applyLimits(moving_ ? budget_ : restBudget_);
 }
 

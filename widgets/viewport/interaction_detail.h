@@ -41,6 +41,10 @@ struct InteractionDetailOptions {
 // pointBudget), or pointBudget when the budget is fixed (targetDrawMs 0).
 std::size_t startingBudget(const InteractionDetailOptions& options);
 
+// The rest budget before any rest draw was timed: its floor, minRestPointBudget (at most
+// restPointBudget), or restPointBudget when it is fixed (targetRestDrawMs 0) or 0 (all).
+std::size_t startingRestBudget(const InteractionDetailOptions& options);
+
 // The rest level's budget bounds as moving-budget options (for adaptedBudget).
 InteractionDetailOptions restBudgetOptions(const InteractionDetailOptions& options);
 
