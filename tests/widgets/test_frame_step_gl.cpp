@@ -467,7 +467,14 @@ class FrameStepGlTest : public QObject {
     const std::map<std::string, double> threads0 = test::threadCpuByName();
     profilingApp()->startSlowLog(kStallMs);
     mouse.start();
-    QTest::qWait(static_cast<int>(seconds * 1000));
+    // The studio's own event loop, not QTest::qWait: that sleeps 10 ms whenever no event is
+    // pending, so timers and queued results wait for the sleep to end (measured: about 4 s
+    // of the 10 s in nanosleep, and 340-390 of the 600 mouse moves).
+    {
+      QEventLoop loop;
+      QTimer::singleShot(static_cast<int>(seconds * 1000), &loop, &QEventLoop::quit);
+      loop.exec();
+    }
     mouse.stop();
     profilingApp()->stopSlowLog();
     stall.stop();
