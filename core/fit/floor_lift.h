@@ -18,7 +18,7 @@ struct FloorLiftOptions {
   double band = 0.05;       // metres: a vertex deeper than this is under another level's plane
   double minNormalZ = 0.8;  // only planes within about 37 degrees of level hold a foot up
   double levelBand = 0.03;  // metres: scene points this close in height form the foot's level
-  int halfWindow = 2;       // frames: the lift is dilated and then averaged over +-halfWindow
+  int halfWindow = 0;       // frames: the lift is dilated, then averaged over +-halfWindow
 };
 
 // How far (metres, >= 0) the vertices must move straight up so that none lies under its
