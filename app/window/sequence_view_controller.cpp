@@ -24,18 +24,23 @@ namespace s4d::app {
 
 SequenceViewController::SequenceViewController(const StudioPanes& panes, QObject* parent)
     : QObject(parent), panes_(panes), cloudWorker_(std::make_unique<ui::LatestRequestWorker>()) {
-  lidarLayer_ = std::make_unique<ui::PointCloudLayer>(panes_.viewport->renderer(), tr("LiDAR frame"));
-  trajectoryLayer_ = std::make_unique<ui::TrajectoryLayer>(panes_.viewport->renderer(), QColor(250, 200, 60));
-  sceneLayers_ = std::make_unique<SceneLayersController>(panes_.viewport, panes_.layers, lidarLayer_.get(),
-                                                         trajectoryLayer_.get());
+  lidarLayer_ =
+      std::make_unique<ui::PointCloudLayer>(panes_.viewport->renderer(), tr("LiDAR frame"));
+  trajectoryLayer_ =
+      std::make_unique<ui::TrajectoryLayer>(panes_.viewport->renderer(), QColor(250, 200, 60));
+  sceneLayers_ = std::make_unique<SceneLayersController>(panes_.viewport, panes_.layers,
+                                                         lidarLayer_.get(), trajectoryLayer_.get());
   connect(panes_.playback, &ui::PlaybackController::currentFrameChanged, this,
           &SequenceViewController::onFrameChanged);
-  connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback, &ui::PlaybackController::seekTime);
+  connect(panes_.timeline, &ui::TimelineWidget::scrubbed, panes_.playback,
+          &ui::PlaybackController::seekTime);
   connect(sceneLayers_.get(), &SceneLayersController::bodiesShown, this,
           &SequenceViewController::releaseRendersIfFrameComplete);
   if (ui::InteractionDetail* detail = sceneLayers_->interactionDetail())
     detail->setFrameInProgress([this] { return frameInProgress(); });
   gate_ = new ui::CompositeGate(panes_.viewport->window());
+  QWidget* surface = panes_.viewport->surfaceWidget();
+  if (surface && surface->testAttribute(Qt::WA_NativeWindow)) gate_->addNativeChild(surface);
 }
 
 void SequenceViewController::addFramePiece(std::function<bool()> pending) {
@@ -80,7 +85,8 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
       error = QString::fromUtf8(e.what());
     }
     QMetaObject::invokeMethod(
-        this, [this, frame, cloud, error] { onCloudLoaded(frame, cloud, error); }, Qt::QueuedConnection);
+        this, [this, frame, cloud, error] { onCloudLoaded(frame, cloud, error); },
+        Qt::QueuedConnection);
   });
   if (video_) {
     video_->setReadyCallback([this](const FrameResult& r) {
@@ -88,13 +94,17 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
       QImage img;
       if (r.image) img = ui::toQImage(*r.image);  // copies: the cache keeps its frame
       QMetaObject::invokeMethod(
-          this, [this, index = r.index, img, error = QString::fromStdString(r.error)] { onVideoFrame(index, img, error); },
+          this,
+          [this, index = r.index, img, error = QString::fromStdString(r.error)] {
+            onVideoFrame(index, img, error);
+          },
           Qt::QueuedConnection);
     });
     panes_.video->setMessage(tr("decoding..."));
   } else {
     panes_.video->clear();
-    panes_.video->setMessage(videoProblem.isEmpty() ? tr("This sequence has no video") : videoProblem);
+    panes_.video->setMessage(videoProblem.isEmpty() ? tr("This sequence has no video")
+                                                    : videoProblem);
   }
   trajectoryLayer_->setTrajectory(sequence_->lidarTrajectory());
   sceneLayers_->setSequence(sequence_);
@@ -126,9 +136,13 @@ void SequenceViewController::clear() {
   panes_.viewport->requestRender();
 }
 
-int SequenceViewController::shownLidarFrame() const { return lidarLayer_->tag(); }
+int SequenceViewController::shownLidarFrame() const {
+  return lidarLayer_->tag();
+}
 
-void SequenceViewController::waitForLidarIdle() { cloudWorker_->waitIdle(); }
+void SequenceViewController::waitForLidarIdle() {
+  cloudWorker_->waitIdle();
+}
 
 int SequenceViewController::videoFrameForTime(double masterTime) const {
   if (!video_ || !sequence_) return -1;
@@ -241,10 +255,12 @@ void SequenceViewController::buildTimelineLanes() {
 
 void SequenceViewController::updateInspector(int frame, double time) {
   ui::InspectorPanel::Rows rows;
-  rows.emplace_back(tr("LiDAR frame"), QString("%1 / %2").arg(frame).arg(sequence_->lidarFrameCount()));
+  rows.emplace_back(tr("LiDAR frame"),
+                    QString("%1 / %2").arg(frame).arg(sequence_->lidarFrameCount()));
   rows.emplace_back(tr("master time"), QString::number(time, 'f', 3) + " s");
   if (frame < static_cast<int>(sequence_->lidarFrameCount()))
-    rows.emplace_back(tr("file"), QString::fromStdString(sequence_->lidarFramePath(frame).filename().string()));
+    rows.emplace_back(tr("file"),
+                      QString::fromStdString(sequence_->lidarFramePath(frame).filename().string()));
   if (video_) {
     rows.emplace_back(tr("video frame"), QString::number(wantedVideoFrame_));
     rows.emplace_back(tr("video clock"), QString::fromStdString(clocks_.video.source));
@@ -252,7 +268,9 @@ void SequenceViewController::updateInspector(int frame, double time) {
   const auto& traj = sequence_->lidarTrajectory();
   if (frame >= 0 && frame < static_cast<int>(traj.size())) {
     const auto& p = traj[static_cast<std::size_t>(frame)].translation;
-    rows.emplace_back(tr("sensor"), QString("%1, %2, %3").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2));
+    rows.emplace_back(
+        tr("sensor"),
+        QString("%1, %2, %3").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2).arg(p.z(), 0, 'f', 2));
   }
   panes_.inspector->setSection(tr("Frame"), rows);
 }

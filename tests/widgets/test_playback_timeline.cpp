@@ -221,6 +221,48 @@ class PlaybackTimelineTest : public QObject {
     pieceAt(a);
     QCOMPARE(counter.composites, composites + 1);
   }
+
+  // A native child window (the 3D view on xcb) is painted by update requests of its own, so
+  // holding the window's composites does not hold it; added to the gate, it waits for the
+  // release like the rest of the window, and paints once then.
+  void compositeGateHoldsANativeChild() {
+    QWidget window;
+    auto* layout = new QHBoxLayout(&window);
+    auto* pane = new CountingPane;
+    auto* native = new CountingPane;
+    native->setAttribute(Qt::WA_DontCreateNativeAncestors);
+    native->setAttribute(Qt::WA_NativeWindow);
+    native->setAttribute(Qt::WA_PaintOnScreen);
+    layout->addWidget(pane);
+    layout->addWidget(native);
+    window.resize(300, 100);
+    auto* gate = new s4d::ui::CompositeGate(&window);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY(pane->paints > 0 && native->paints > 0);
+    QTest::qWait(50);
+
+    int paints = native->paints;
+    gate->hold(10000);
+    native->update();
+    QTRY_COMPARE(native->paints, paints + 1);  // not held: the premise of addNativeChild
+    gate->release();
+
+    gate->addNativeChild(native);
+    paints = native->paints;
+    const int panePaints = pane->paints;
+    gate->hold(10000);
+    native->update();
+    pane->update();
+    QTest::qWait(60);
+    QCOMPARE(native->paints, paints);
+    QCOMPARE(pane->paints, panePaints);
+    gate->release();
+    QTRY_COMPARE(native->paints, paints + 1);
+    QTRY_COMPARE(pane->paints, panePaints + 1);
+    QTest::qWait(40);
+    QCOMPARE(native->paints, paints + 1);
+  }
 };
 
 QTEST_MAIN(PlaybackTimelineTest)

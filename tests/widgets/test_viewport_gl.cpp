@@ -1,9 +1,7 @@
-// The 3D viewport renders a known scene through the QOpenGLWidget backend (xcb, under
-// xvfb-run): background and object pixels, after a resize and after a mouse drag. Runs at
-// device pixel ratio 1 and, as a second ctest entry, with QT_SCALE_FACTOR=2.
-#include <QApplication>
-#include <QMouseEvent>
-#include <QTest>
+// The 3D viewport renders a known scene through the OpenGL backend (xcb, under xvfb-run):
+// background and object pixels, after a resize and after a mouse drag, in VTK's image and on
+// the screen. Runs at device pixel ratio 1 and, as a second ctest entry, with
+// QT_SCALE_FACTOR=2.
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCubeSource.h>
@@ -11,6 +9,10 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
+#include <QApplication>
+#include <QMouseEvent>
+#include <QScreen>
+#include <QTest>
 
 #include "core/model/point_cloud.h"
 #include "vtk_error_guard.h"
@@ -22,11 +24,15 @@ using s4d::ui::ViewportWidget;
 
 namespace {
 
-bool isRed(QColor c) { return c.red() > 150 && c.green() < 90 && c.blue() < 90; }
-bool isBackground(QColor c) { return c.red() < 30 && c.green() < 30 && c.blue() > 150; }
+bool isRed(QColor c) {
+  return c.red() > 150 && c.green() < 90 && c.blue() < 90;
+}
+bool isBackground(QColor c) {
+  return c.red() < 30 && c.green() < 30 && c.blue() > 150;
+}
 
-vtkSmartPointer<vtkActor> addSphere(vtkRenderer* r, double x, double y, double z, double radius, double red,
-                                    double green, double blue) {
+vtkSmartPointer<vtkActor> addSphere(vtkRenderer* r, double x, double y, double z, double radius,
+                                    double red, double green, double blue) {
   auto src = vtkSmartPointer<vtkSphereSource>::New();
   src->SetCenter(x, y, z);
   src->SetRadius(radius);
@@ -91,6 +97,14 @@ class ViewportGlTest : public QObject {
     QVERIFY2(isRed(centre), qPrintable(centre.name()));
     const QColor corner = img.pixelColor(3, 3);
     QVERIFY2(isBackground(corner), qPrintable(corner.name()));
+    // What the X server shows in the view's place is that image too (not only VTK's buffer).
+    const QImage onScreen = QGuiApplication::primaryScreen()
+                                ->grabWindow(window.winId(), vp->x(), vp->y(), 400, 300)
+                                .toImage();
+    QVERIFY(!onScreen.isNull());
+    const QColor shownCentre = onScreen.pixelColor(onScreen.width() * 0.4, onScreen.height() / 2);
+    QVERIFY2(isRed(shownCentre), qPrintable(shownCentre.name()));
+    QVERIFY2(isBackground(onScreen.pixelColor(3, 3)), qPrintable(onScreen.pixelColor(3, 3).name()));
 
     // Resize: the image follows the new size, the scene stays drawn.
     vp->setGeometry(0, 0, 300, 200);
@@ -101,7 +115,8 @@ class ViewportGlTest : public QObject {
     QCOMPARE(img.width(), static_cast<int>(300 * dpr + 0.5));
     QCOMPARE(img.height(), static_cast<int>(200 * dpr + 0.5));
     bool anyRed = false;
-    for (int x = 0; x < img.width(); x += 3) anyRed = anyRed || isRed(img.pixelColor(x, img.height() / 2));
+    for (int x = 0; x < img.width(); x += 3)
+      anyRed = anyRed || isRed(img.pixelColor(x, img.height() / 2));
     QVERIFY(anyRed);
     QVERIFY(isBackground(img.pixelColor(2, 2)));
 
@@ -111,7 +126,8 @@ class ViewportGlTest : public QObject {
     const QImage beforeImg = vp->grabImage();
     QWidget* surface = vp->surfaceWidget();
     const QPointF start(100, 100);
-    auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton button, Qt::MouseButtons buttons) {
+    auto send = [&](QEvent::Type type, QPointF pos, Qt::MouseButton button,
+                    Qt::MouseButtons buttons) {
       QMouseEvent e(type, pos, surface->mapToGlobal(pos), button, buttons, Qt::NoModifier);
       QApplication::sendEvent(surface, &e);
     };
@@ -122,17 +138,52 @@ class ViewportGlTest : public QObject {
     QTest::qWait(50);
     double after[3];
     r->GetActiveCamera()->GetPosition(after);
-    const double moved = std::hypot(after[0] - before[0], after[1] - before[1], after[2] - before[2]);
+    const double moved =
+        std::hypot(after[0] - before[0], after[1] - before[1], after[2] - before[2]);
     QVERIFY2(moved > 0.1, qPrintable(QString::number(moved)));
     const QImage afterImg = vp->grabImage();
     QVERIFY(differingPixels(beforeImg, afterImg) > 50);
 
     // Wheel forward zooms in: the camera gets closer to the focal point.
     const double distBefore = r->GetActiveCamera()->GetDistance();
-    QWheelEvent wheel(QPointF(150, 100), surface->mapToGlobal(QPointF(150, 100)), QPoint(), QPoint(0, 120),
-                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent wheel(QPointF(150, 100), surface->mapToGlobal(QPointF(150, 100)), QPoint(),
+                      QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(surface, &wheel);
     QVERIFY(r->GetActiveCamera()->GetDistance() < distBefore);
+    QCOMPARE(vtkErrors_->errors, 0);
+  }
+
+  void drawsAgainAfterMovingToAnotherWindow() {
+    // The view's X window is made anew in its new top-level: VTK must draw into the new one.
+    QWidget first, second;
+    first.resize(240, 180);
+    second.resize(240, 180);
+    auto* vp = new ViewportWidget(&first);
+    vp->setGeometry(0, 0, 240, 180);
+    vtkRenderer* r = vp->renderer();
+    r->GradientBackgroundOff();
+    r->SetBackground(0.0, 0.0, 1.0);
+    addSphere(r, 0, 0, 0, 1.0, 1.0, 0.0, 0.0);
+    r->ResetCamera();
+    first.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&first));
+    QImage img = vp->grabImage();
+    QVERIFY(isRed(img.pixelColor(img.width() / 2, img.height() / 2)));
+    vp->setParent(&second);
+    vp->setGeometry(0, 0, 240, 180);
+    vp->show();
+    second.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&second));
+    vp->requestRender();
+    QTest::qWait(50);
+    img = vp->grabImage();
+    QVERIFY(!img.isNull());
+    QVERIFY2(isRed(img.pixelColor(img.width() / 2, img.height() / 2)),
+             qPrintable(img.pixelColor(img.width() / 2, img.height() / 2).name()));
+    const QImage onScreen =
+        QGuiApplication::primaryScreen()->grabWindow(second.winId(), 0, 0, 240, 180).toImage();
+    const QColor shown = onScreen.pixelColor(onScreen.width() / 2, onScreen.height() / 2);
+    QVERIFY2(isRed(shown), qPrintable(shown.name()));
     QCOMPARE(vtkErrors_->errors, 0);
   }
 

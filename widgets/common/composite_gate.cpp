@@ -10,7 +10,14 @@ CompositeGate::CompositeGate(QWidget* window)
     : QObject(window), window_(window), deadline_(new QTimer(this)) {
   deadline_->setSingleShot(true);
   connect(deadline_, &QTimer::timeout, this, &CompositeGate::release);
+  gated_.push_back({window});
   window->installEventFilter(this);
+}
+
+void CompositeGate::addNativeChild(QWidget* child) {
+  if (!child) return;
+  gated_.push_back({child});
+  child->installEventFilter(this);
 }
 
 void CompositeGate::setEnabled(bool enabled) {
@@ -28,24 +35,31 @@ void CompositeGate::release() {
   if (!held_) return;
   held_ = false;
   deadline_->stop();
-  if (!owed_ || !window_) return;
-  // Qt posts one update request and waits for it to be delivered before it posts another:
-  // the deferred one was swallowed, so post its replacement. It composes even if the next
-  // step holds again before it arrives, so a steady stream of steps (a scrub) still shows a
-  // frame at least once per deadline.
-  composeNext_ = true;
-  QCoreApplication::postEvent(window_, new QEvent(QEvent::UpdateRequest), Qt::LowEventPriority);
+  for (Gated& g : gated_) {
+    if (!g.owed || !g.widget) continue;
+    // Qt posts one update request and waits for it to be delivered before it posts another:
+    // the deferred one was swallowed, so post its replacement. It composes even if the next
+    // step holds again before it arrives, so a steady stream of steps (a scrub) still shows
+    // a frame at least once per deadline.
+    g.composeNext = true;
+    QCoreApplication::postEvent(g.widget, new QEvent(QEvent::UpdateRequest), Qt::LowEventPriority);
+  }
 }
 
 bool CompositeGate::eventFilter(QObject* watched, QEvent* event) {
-  if (watched != window_ || event->type() != QEvent::UpdateRequest) return false;
-  if (held_ && !composeNext_) {
-    owed_ = true;
-    ++deferred_;
-    return true;  // the dirty regions stay marked: the owed composite paints them all
+  if (event->type() != QEvent::UpdateRequest) return false;
+  for (std::size_t i = 0; i < gated_.size(); ++i) {
+    Gated& g = gated_[i];
+    if (g.widget != watched) continue;
+    if (held_ && !g.composeNext) {
+      g.owed = true;
+      if (i == 0) ++deferred_;
+      return true;  // the dirty regions stay marked: the owed composite paints them all
+    }
+    g.composeNext = g.owed = false;
+    if (i == 0) ++composites_;
+    return false;
   }
-  composeNext_ = owed_ = false;
-  ++composites_;
   return false;
 }
 

@@ -9,6 +9,7 @@
 #include <QObject>
 #include <QPointer>
 #include <QWidget>
+#include <vector>
 
 class QTimer;
 
@@ -29,6 +30,9 @@ class CompositeGate : public QObject {
   // A disabled gate never holds (hold() does nothing): every update composes as it comes.
   void setEnabled(bool enabled);
   bool enabled() const { return enabled_; }
+  // A native child window (the 3D view's X window) is painted by update requests of its own,
+  // outside the window's composites: gate those too, so it shows its frame with the rest.
+  void addNativeChild(QWidget* child);
 
   // Composites let through / update requests deferred since construction (tests, profile).
   long composites() const { return composites_; }
@@ -38,11 +42,15 @@ class CompositeGate : public QObject {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  struct Gated {
+    QPointer<QWidget> widget;
+    bool owed = false;         // a request was deferred: the widget owes a composite
+    bool composeNext = false;  // released with one owed: the next request composes, held or not
+  };
   QPointer<QWidget> window_;
+  std::vector<Gated> gated_;  // the window first, then its native children
   QTimer* deadline_ = nullptr;
   bool held_ = false, enabled_ = true;
-  bool owed_ = false;         // a request was deferred: the window owes a composite
-  bool composeNext_ = false;  // released with one owed: the next request composes, held or not
   long composites_ = 0, deferred_ = 0;
 };
 

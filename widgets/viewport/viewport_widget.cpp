@@ -1,16 +1,17 @@
 #include "widgets/viewport/viewport_widget.h"
 
-#include <QGuiApplication>
-#include <QLabel>
-#include <QTimer>
-#include <QVBoxLayout>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <QGuiApplication>
+#include <QLabel>
+#include <QTimer>
+#include <QVBoxLayout>
 
 #include "widgets/viewport/vtk_gl_widget.h"
+#include "widgets/viewport/vtk_native_widget.h"
 #include "widgets/viewport/vtk_offscreen_widget.h"
 #include "widgets/viewport/x_display.h"
 
@@ -24,9 +25,12 @@ ViewportWidget::Backend ViewportWidget::chooseBackend() {
 
 QString ViewportWidget::backendName(Backend backend) {
   switch (backend) {
-    case Backend::OpenGL: return QStringLiteral("OpenGL");
-    case Backend::Offscreen: return QStringLiteral("offscreen");
-    default: return QStringLiteral("placeholder");
+    case Backend::OpenGL:
+      return QStringLiteral("OpenGL");
+    case Backend::Offscreen:
+      return QStringLiteral("offscreen");
+    default:
+      return QStringLiteral("placeholder");
   }
 }
 
@@ -41,6 +45,18 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
   renderer_->GradientBackgroundOn();
   switch (backend_) {
     case Backend::OpenGL:
+      // A native X window VTK draws into keeps the main window on Qt's raster backing store;
+      // the QOpenGLWidget host (kept for comparison) makes Qt compose all of it through GL.
+      if (qEnvironmentVariable("S4D_VIEWPORT") != QLatin1String("qopenglwidget")) {
+        native_ = new VtkNativeWidget(this);
+        native_->renderWindow()->AddRenderer(renderer_);
+        connect(native_, &VtkNativeWidget::frameShown, this, [this] {
+          glRenderQueued_ = false;
+          emit rendered();
+        });
+        surface_ = native_;
+        break;
+      }
       gl_ = new VtkGlWidget(this);
       gl_->renderWindow()->AddRenderer(renderer_);
       connect(gl_, &QOpenGLWidget::frameSwapped, this, [this] {
@@ -67,7 +83,8 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
       surface_ = placeholder_;
       break;
   }
-  surface_->setObjectName(surface_->objectName().isEmpty() ? "viewportSurface" : surface_->objectName());
+  surface_->setObjectName(surface_->objectName().isEmpty() ? "viewportSurface"
+                                                           : surface_->objectName());
   layout->addWidget(surface_);
   setMinimumSize(160, 120);
   holdTimer_ = new QTimer(this);
@@ -75,15 +92,19 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
   connect(holdTimer_, &QTimer::timeout, this, &ViewportWidget::releaseRenders);
 }
 
-vtkRenderer* ViewportWidget::renderer() const { return renderer_.Get(); }
+vtkRenderer* ViewportWidget::renderer() const {
+  return renderer_.Get();
+}
 
 vtkRenderWindow* ViewportWidget::renderWindow() const {
+  if (native_) return native_->renderWindow();
   if (gl_) return gl_->renderWindow();
   if (offscreen_) return offscreen_->renderWindow();
   return nullptr;
 }
 
 vtkRenderWindowInteractor* ViewportWidget::interactor() const {
+  if (native_) return native_->interactor();
   if (gl_) return gl_->interactor();
   if (offscreen_) return offscreen_->interactor();
   return nullptr;
@@ -94,10 +115,9 @@ void ViewportWidget::requestRender() {
     heldRender_ = true;
     return;
   }
-  if (gl_) {
-    glRenderQueued_ = true;
-    gl_->requestRender();
-  }
+  if (gl_ || native_) glRenderQueued_ = true;
+  if (native_) native_->requestRender();
+  if (gl_) gl_->requestRender();
   if (offscreen_) offscreen_->requestRender();
 }
 
@@ -146,6 +166,7 @@ void ViewportWidget::setViewDirection(ViewDirection direction) {
 }
 
 QImage ViewportWidget::grabImage() {
+  if (native_) return native_->grabImage();
   if (gl_) return gl_->grabFramebuffer();
   if (offscreen_) return offscreen_->lastImage();
   return {};

@@ -4,9 +4,9 @@
 // Qt has no OpenGL widgets but an X display exists, and a placeholder otherwise. Layers add
 // their actors to renderer() whatever the backend, so the data side is testable anywhere.
 
+#include <vtkSmartPointer.h>
 #include <QImage>
 #include <QWidget>
-#include <vtkSmartPointer.h>
 
 class vtkRenderer;
 class vtkRenderWindow;
@@ -17,6 +17,7 @@ class QTimer;
 namespace s4d::ui {
 
 class VtkGlWidget;
+class VtkNativeWidget;
 class VtkOffscreenWidget;
 
 class ViewportWidget : public QWidget {
@@ -59,7 +60,8 @@ class ViewportWidget : public QWidget {
  private:
   Backend backend_;
   vtkSmartPointer<vtkRenderer> renderer_;
-  VtkGlWidget* gl_ = nullptr;
+  VtkGlWidget* gl_ = nullptr;          // OpenGL backend, S4D_VIEWPORT=qopenglwidget
+  VtkNativeWidget* native_ = nullptr;  // OpenGL backend, default
   VtkOffscreenWidget* offscreen_ = nullptr;
   QLabel* placeholder_ = nullptr;
   QWidget* surface_ = nullptr;

@@ -1,0 +1,163 @@
+#include "widgets/viewport/vtk_native_widget.h"
+
+#include <vtkCommand.h>
+#include <vtkGenericRenderWindowInteractor.h>
+#include <vtkRenderWindow.h>
+#include <vtkUnsignedCharArray.h>
+#include <QEvent>
+#include <QGuiApplication>
+#include <cstring>
+
+#include "widgets/viewport/interactor_style.h"
+
+namespace s4d::ui {
+
+VtkNativeWidget::VtkNativeWidget(QWidget* parent)
+    : QWidget(parent),
+      window_(vtkSmartPointer<vtkRenderWindow>::New()),
+      interactor_(vtkSmartPointer<vtkGenericRenderWindowInteractor>::New()) {
+  // A native window of its own, painted by VTK only; its ancestors stay alien widgets (each
+  // native ancestor would be flushed on its own).
+  setAttribute(Qt::WA_DontCreateNativeAncestors);
+  setAttribute(Qt::WA_NativeWindow);
+  setAttribute(Qt::WA_PaintOnScreen);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setAttribute(Qt::WA_NoSystemBackground);
+  setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(true);
+
+  window_->SetMultiSamples(0);  // Debian's default of 8 doubles the draw time on llvmpipe
+  window_->AddObserver(vtkCommand::CursorChangedEvent, this, &VtkNativeWidget::onCursorChanged);
+  window_->AddObserver(vtkCommand::EndEvent, this, &VtkNativeWidget::onRenderEnd);
+  interactor_->SetRenderWindow(window_);
+  interactor_->AddObserver(vtkCommand::CreateTimerEvent, this, &VtkNativeWidget::onCreateTimer);
+  interactor_->AddObserver(vtkCommand::DestroyTimerEvent, this, &VtkNativeWidget::onDestroyTimer);
+  vtkTimer_.setSingleShot(true);
+  connect(&vtkTimer_, &QTimer::timeout, this, [this] { interactor_->TimerEvent(); });
+  interactor_->SetInteractorStyle(vtkSmartPointer<StudioInteractorStyle>::New());
+  // The interactor is initialized at the first paint: Initialize() renders, and VTK would
+  // open a window of its own if it had no X window to draw into yet.
+}
+
+VtkNativeWidget::~VtkNativeWidget() {
+  // Before QWidget's destructor destroys the X window VTK's context draws into.
+  interactor_->SetRenderWindow(nullptr);
+  window_->Finalize();
+}
+
+vtkRenderWindow* VtkNativeWidget::renderWindow() const {
+  return window_.Get();
+}
+vtkGenericRenderWindowInteractor* VtkNativeWidget::interactor() const {
+  return interactor_.Get();
+}
+
+void VtkNativeWidget::requestRender() {
+  update();
+}
+
+bool VtkNativeWidget::ensureInitialized() {
+  if (initialized_) return true;
+  if (!isVisible() || width() <= 0 || height() <= 0) return false;
+  // Qt's own connection to the X server: VTK's render window needs one before it may size
+  // a window it was handed, and another connection would have to be closed again.
+  auto* x11 = qGuiApp->nativeInterface<QNativeInterface::QX11Application>();
+  if (!x11 || !x11->display()) return false;
+  window_->SetDisplayId(static_cast<void*>(x11->display()));
+  window_->SetWindowId(reinterpret_cast<void*>(winId()));
+  updateSize();
+  initialized_ = true;
+  interactor_->Initialize();  // renders once
+  return true;
+}
+
+void VtkNativeWidget::renderNow() {
+  if (ensureInitialized()) interactor_->Render();
+}
+
+void VtkNativeWidget::paintEvent(QPaintEvent*) {
+  // An update or an expose: either way the window's pixels must be drawn again (X keeps no
+  // copy of them), so VTK renders.
+  if (!initialized_) {
+    ensureInitialized();
+    return;
+  }
+  renderNow();
+}
+
+void VtkNativeWidget::resizeEvent(QResizeEvent*) {
+  if (initialized_) updateSize();
+}
+
+void VtkNativeWidget::updateSize() {
+  // VTK works in device pixels.
+  const double dpr = devicePixelRatioF();
+  const int w = std::max(1, static_cast<int>(width() * dpr + 0.5));
+  const int h = std::max(1, static_cast<int>(height() * dpr + 0.5));
+  window_->SetSize(w, h);
+  interactor_->UpdateSize(w, h);
+  window_->SetDPI(static_cast<int>(72 * dpr));
+}
+
+QImage VtkNativeWidget::grabImage() {
+  if (!initialized_ && !ensureInitialized()) return {};
+  renderNow();
+  const int* size = window_->GetSize();
+  const int w = size[0], h = size[1];
+  if (w <= 0 || h <= 0) return {};
+  vtkNew<vtkUnsignedCharArray> rgb;
+  // VTK's own framebuffer, not the X window: right whatever overlaps the window.
+  window_->GetPixelData(0, 0, w - 1, h - 1, 0, rgb, 0);
+  QImage img(w, h, QImage::Format_RGB888);
+  const unsigned char* src = rgb->GetPointer(0);
+  for (int y = 0; y < h; ++y)  // VTK rows start at the bottom
+    std::memcpy(img.scanLine(h - 1 - y), src + static_cast<std::size_t>(y) * w * 3,
+                static_cast<std::size_t>(w) * 3);
+  img.setDevicePixelRatio(devicePixelRatioF());
+  return img;
+}
+
+void VtkNativeWidget::onRenderEnd(vtkObject*, unsigned long, void*) {
+  emit frameShown();
+}
+
+void VtkNativeWidget::onCursorChanged(vtkObject*, unsigned long, void* callData) {
+  const int shape = callData ? *static_cast<int*>(callData) : VTK_CURSOR_DEFAULT;
+  switch (shape) {
+    case VTK_CURSOR_HAND:
+      setCursor(Qt::PointingHandCursor);
+      break;
+    case VTK_CURSOR_CROSSHAIR:
+      setCursor(Qt::CrossCursor);
+      break;
+    case VTK_CURSOR_SIZEALL:
+      setCursor(Qt::SizeAllCursor);
+      break;
+    default:
+      unsetCursor();
+      break;
+  }
+}
+
+void VtkNativeWidget::onCreateTimer(vtkObject*, unsigned long, void*) {
+  vtkTimer_.start(10);
+}
+void VtkNativeWidget::onDestroyTimer(vtkObject*, unsigned long, void*) {
+  vtkTimer_.stop();
+}
+
+bool VtkNativeWidget::event(QEvent* e) {
+  // Moved into another top-level window, Qt destroys this X window and makes a new one:
+  // release VTK's context while the old window exists; the next paint binds the new one.
+  if (e->type() == QEvent::ParentAboutToChange && initialized_) {
+    window_->Finalize();
+    initialized_ = false;
+  }
+  // Input goes to VTK in device pixels, Y flipped.
+  const bool forwarded = initialized_ && bridge_.forward(e, interactor_, devicePixelRatioF());
+  const bool handled = QWidget::event(e);
+  if (forwarded && e->type() == QEvent::MouseButtonPress) setFocus(Qt::MouseFocusReason);
+  return handled || forwarded;
+}
+
+}  // namespace s4d::ui
