@@ -1,20 +1,21 @@
 #include "widgets/viewport/vtk_event_bridge.h"
 
+#include <vtkCommand.h>
+#include <vtkRenderWindow.h>  // the VTK_CURSOR_ shapes
+#include <vtkRenderWindowInteractor.h>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QWheelEvent>
-#include <vtkCommand.h>
-#include <vtkRenderWindowInteractor.h>
+#include <QWidget>
 
 namespace s4d::ui {
 namespace {
 
-void setPointerInfo(vtkRenderWindowInteractor* iren, const QPointF& pos,
-                    Qt::KeyboardModifiers mods, double dpr, int repeat) {
-  iren->SetEventInformationFlipY(static_cast<int>(pos.x() * dpr + 0.5),
-                                 static_cast<int>(pos.y() * dpr + 0.5),
-                                 (mods & Qt::ControlModifier) ? 1 : 0,
-                                 (mods & Qt::ShiftModifier) ? 1 : 0, 0, repeat);
+void setPointerInfo(vtkRenderWindowInteractor* iren, const QPointF& pos, Qt::KeyboardModifiers mods,
+                    double dpr, int repeat) {
+  iren->SetEventInformationFlipY(
+      static_cast<int>(pos.x() * dpr + 0.5), static_cast<int>(pos.y() * dpr + 0.5),
+      (mods & Qt::ControlModifier) ? 1 : 0, (mods & Qt::ShiftModifier) ? 1 : 0, 0, repeat);
   iren->SetAltKey((mods & Qt::AltModifier) ? 1 : 0);
 }
 
@@ -33,16 +34,26 @@ unsigned long buttonEvent(Qt::MouseButton button, bool press) {
 
 const char* keySym(int key) {
   switch (key) {
-    case Qt::Key_Left: return "Left";
-    case Qt::Key_Right: return "Right";
-    case Qt::Key_Up: return "Up";
-    case Qt::Key_Down: return "Down";
-    case Qt::Key_Escape: return "Escape";
-    case Qt::Key_Return: return "Return";
-    case Qt::Key_Space: return "space";
-    case Qt::Key_Shift: return "Shift_L";
-    case Qt::Key_Control: return "Control_L";
-    default: return nullptr;
+    case Qt::Key_Left:
+      return "Left";
+    case Qt::Key_Right:
+      return "Right";
+    case Qt::Key_Up:
+      return "Up";
+    case Qt::Key_Down:
+      return "Down";
+    case Qt::Key_Escape:
+      return "Escape";
+    case Qt::Key_Return:
+      return "Return";
+    case Qt::Key_Space:
+      return "space";
+    case Qt::Key_Shift:
+      return "Shift_L";
+    case Qt::Key_Control:
+      return "Control_L";
+    default:
+      return nullptr;
   }
 }
 
@@ -111,6 +122,24 @@ bool VtkEventBridge::forward(QEvent* event, vtkRenderWindowInteractor* iren, dou
     }
     default:
       return false;
+  }
+}
+
+void showVtkCursor(QWidget* widget, void* callData) {
+  const int shape = callData ? *static_cast<int*>(callData) : VTK_CURSOR_DEFAULT;
+  switch (shape) {
+    case VTK_CURSOR_HAND:
+      widget->setCursor(Qt::PointingHandCursor);
+      break;
+    case VTK_CURSOR_CROSSHAIR:
+      widget->setCursor(Qt::CrossCursor);
+      break;
+    case VTK_CURSOR_SIZEALL:
+      widget->setCursor(Qt::SizeAllCursor);
+      break;
+    default:
+      widget->unsetCursor();
+      break;
   }
 }
 

@@ -4,6 +4,7 @@
 // key-press plus char events. Shared by the GL and the offscreen viewport backends.
 
 class QEvent;
+class QWidget;
 class vtkRenderWindowInteractor;
 
 namespace s4d::ui {
@@ -16,5 +17,8 @@ class VtkEventBridge {
  private:
   int wheelAccumulator_ = 0;
 };
+
+// Shows on `widget` the cursor a VTK CursorChangedEvent asks for (its call data: the shape).
+void showVtkCursor(QWidget* widget, void* cursorChangedCallData);
 
 }  // namespace s4d::ui

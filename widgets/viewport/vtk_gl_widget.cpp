@@ -1,9 +1,5 @@
 #include "widgets/viewport/vtk_gl_widget.h"
 
-#include <QEvent>
-#include <QOpenGLContext>
-#include <QOpenGLExtraFunctions>
-#include <QSurfaceFormat>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -11,6 +7,10 @@
 #include <vtkOpenGLFramebufferObject.h>
 #include <vtkOpenGLState.h>
 #include <vtkRendererCollection.h>
+#include <QEvent>
+#include <QOpenGLContext>
+#include <QOpenGLExtraFunctions>
+#include <QSurfaceFormat>
 
 #include "widgets/viewport/interactor_style.h"
 
@@ -76,8 +76,12 @@ VtkGlWidget::~VtkGlWidget() {
   interactor_->SetRenderWindow(nullptr);
 }
 
-vtkGenericOpenGLRenderWindow* VtkGlWidget::renderWindow() const { return window_.Get(); }
-vtkGenericRenderWindowInteractor* VtkGlWidget::interactor() const { return interactor_.Get(); }
+vtkGenericOpenGLRenderWindow* VtkGlWidget::renderWindow() const {
+  return window_.Get();
+}
+vtkGenericRenderWindowInteractor* VtkGlWidget::interactor() const {
+  return interactor_.Get();
+}
 
 void VtkGlWidget::requestRender() {
   renderPending_ = true;
@@ -93,8 +97,8 @@ void VtkGlWidget::onMakeCurrent(vtkObject*, unsigned long, void*) {
 
 void VtkGlWidget::onIsCurrent(vtkObject*, unsigned long, void* callData) {
   QOpenGLContext* current = QOpenGLContext::currentContext();
-  *static_cast<bool*>(callData) = isValid() && current && current == context() &&
-                                  current->surface() == surface_;
+  *static_cast<bool*>(callData) =
+      isValid() && current && current == context() && current->surface() == surface_;
 }
 
 void VtkGlWidget::onFrame(vtkObject*, unsigned long, void*) {
@@ -103,17 +107,15 @@ void VtkGlWidget::onFrame(vtkObject*, unsigned long, void*) {
 }
 
 void VtkGlWidget::onCursorChanged(vtkObject*, unsigned long, void* callData) {
-  const int shape = callData ? *static_cast<int*>(callData) : VTK_CURSOR_DEFAULT;
-  switch (shape) {
-    case VTK_CURSOR_HAND: setCursor(Qt::PointingHandCursor); break;
-    case VTK_CURSOR_CROSSHAIR: setCursor(Qt::CrossCursor); break;
-    case VTK_CURSOR_SIZEALL: setCursor(Qt::SizeAllCursor); break;
-    default: unsetCursor(); break;
-  }
+  showVtkCursor(this, callData);
 }
 
-void VtkGlWidget::onCreateTimer(vtkObject*, unsigned long, void*) { vtkTimer_.start(10); }
-void VtkGlWidget::onDestroyTimer(vtkObject*, unsigned long, void*) { vtkTimer_.stop(); }
+void VtkGlWidget::onCreateTimer(vtkObject*, unsigned long, void*) {
+  vtkTimer_.start(10);
+}
+void VtkGlWidget::onDestroyTimer(vtkObject*, unsigned long, void*) {
+  vtkTimer_.stop();
+}
 
 void VtkGlWidget::initializeGL() {
   // Step 4: framebuffer 0 is bound here in Qt 6.
@@ -125,12 +127,13 @@ void VtkGlWidget::initializeGL() {
   window_->SetReadyForRendering(true);
   window_->SetOwnContext(0);
   window_->OpenGLInitContext();
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this,
-          [this] {
-            makeCurrent();
-            cleanupContext();
-          },
-          Qt::DirectConnection);
+  connect(
+      context(), &QOpenGLContext::aboutToBeDestroyed, this,
+      [this] {
+        makeCurrent();
+        cleanupContext();
+      },
+      Qt::DirectConnection);
   updateSize();
   renderPending_ = true;
 }

@@ -122,21 +122,7 @@ void VtkNativeWidget::onRenderEnd(vtkObject*, unsigned long, void*) {
 }
 
 void VtkNativeWidget::onCursorChanged(vtkObject*, unsigned long, void* callData) {
-  const int shape = callData ? *static_cast<int*>(callData) : VTK_CURSOR_DEFAULT;
-  switch (shape) {
-    case VTK_CURSOR_HAND:
-      setCursor(Qt::PointingHandCursor);
-      break;
-    case VTK_CURSOR_CROSSHAIR:
-      setCursor(Qt::CrossCursor);
-      break;
-    case VTK_CURSOR_SIZEALL:
-      setCursor(Qt::SizeAllCursor);
-      break;
-    default:
-      unsetCursor();
-      break;
-  }
+  showVtkCursor(this, callData);
 }
 
 void VtkNativeWidget::onCreateTimer(vtkObject*, unsigned long, void*) {
