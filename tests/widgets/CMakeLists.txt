@@ -21,6 +21,11 @@ s4d_qtest(test_viewport_gl GL)
 add_test(NAME test_viewport_gl_dpr2 COMMAND xvfb-run -a -s "-screen 0 1280x1024x24"
          ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_viewport_gl>)
 set_tests_properties(test_viewport_gl_dpr2 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=2" LABELS "gui;gl" TIMEOUT 300)
+# The QOpenGLWidget host, kept behind S4D_VIEWPORT=qopenglwidget for comparison: still tested.
+add_test(NAME test_viewport_gl_qopenglwidget COMMAND xvfb-run -a -s "-screen 0 1280x1024x24"
+         ${CMAKE_COMMAND} -E env ${S4D_GUI_TEST_ENV} $<TARGET_FILE:test_viewport_gl>)
+set_tests_properties(test_viewport_gl_qopenglwidget PROPERTIES
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;S4D_VIEWPORT=qopenglwidget" LABELS "gui;gl" TIMEOUT 300)
 s4d_qtest(test_job_runner)
 # The offscreen backend needs an X display for VTK, but Qt's offscreen platform.
 add_executable(test_viewport_offscreen test_viewport_offscreen.cpp)

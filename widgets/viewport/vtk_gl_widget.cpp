@@ -127,6 +127,9 @@ void VtkGlWidget::initializeGL() {
   window_->SetReadyForRendering(true);
   window_->SetOwnContext(0);
   window_->OpenGLInitContext();
+  // A new context after an old one went (moved into another top-level window):
+  // cleanupContext disabled the interactor, and a disabled interactor never renders.
+  interactor_->Enable();
   connect(
       context(), &QOpenGLContext::aboutToBeDestroyed, this,
       [this] {
