@@ -261,6 +261,8 @@ class FrameStepGlTest : public QObject {
       Stats settledMs, shownMs, guiCpu, processCpu, composites;
       long draws = 0;
       double directMs = 0;  // the step calls themselves (not inside an event)
+      // When each piece of the slowest step came in (ms after the step; -1: before the wait).
+      double slowestMs = -1, slowLidar = -1, slowVideo = -1, slowBodies = -1, slowOverlay = -1;
     };
     auto runStep = [&](int frame, StepRun& run) {
       QElapsedTimer clock;
@@ -272,21 +274,34 @@ class FrameStepGlTest : public QObject {
       run.directMs += cpuMs(CLOCK_THREAD_CPUTIME_ID) - gui0;
       QCOMPARE(w.playback()->currentFrame(), frame);
       const int video = view->videoFrameForCurrentTime();
+      double atLidar = -1, atVideo = -1, atBodies = -1, atOverlay = -1;
       if (!settled(frame, video)) {
         QEventLoop loop;
         auto check = [&] {
           if (settled(frame, video)) loop.quit();
         };
+        auto piece = [&](double& at) {
+          return [&] {
+            at = clock.nsecsElapsed() * 1e-6;
+            check();
+          };
+        };
         QMetaObject::Connection c[4] = {
-            connect(view, &app::SequenceViewController::lidarFrameShown, &loop, check),
-            connect(view, &app::SequenceViewController::videoFrameShown, &loop, check),
-            connect(layers, &app::SceneLayersController::bodiesShown, &loop, check),
-            connect(panes, &app::ReviewPanesController::overlayShown, &loop, check)};
+            connect(view, &app::SequenceViewController::lidarFrameShown, &loop, piece(atLidar)),
+            connect(view, &app::SequenceViewController::videoFrameShown, &loop, piece(atVideo)),
+            connect(layers, &app::SceneLayersController::bodiesShown, &loop, piece(atBodies)),
+            connect(panes, &app::ReviewPanesController::overlayShown, &loop, piece(atOverlay))};
         QTimer::singleShot(20000, &loop, &QEventLoop::quit);
         loop.exec();
         for (auto& conn : c) disconnect(conn);
       }
-      run.settledMs.values.push_back(clock.nsecsElapsed() * 1e-6);
+      const double settledMs = clock.nsecsElapsed() * 1e-6;
+      run.settledMs.values.push_back(settledMs);
+      if (settledMs > run.slowestMs) {
+        run.slowestMs = settledMs;
+        run.slowLidar = atLidar, run.slowVideo = atVideo, run.slowBodies = atBodies;
+        run.slowOverlay = atOverlay;
+      }
       if (w.viewport()->renderPending()) {  // until the 3D view has shown the frame too
         QSignalSpy drawn(w.viewport(), &ui::ViewportWidget::rendered);
         drawn.wait(20000);
@@ -332,6 +347,10 @@ class FrameStepGlTest : public QObject {
           run.shownMs.max(), run.composites.mean(), run.composites.max(),
           static_cast<double>(run.draws) / steps, run.guiCpu.mean(), run.guiCpu.max(),
           run.processCpu.mean());
+      qInfo(
+          "frame step %s, slowest step (%.1f ms): pieces in after LiDAR %.1f, video %.1f, "
+          "bodies %.1f, overlay %.1f ms (-1: in before the wait)",
+          what, run.slowestMs, run.slowLidar, run.slowVideo, run.slowBodies, run.slowOverlay);
     };
 
     int frame = 10;
