@@ -254,9 +254,10 @@ class FrameStepGlTest : public QObject {
     // sequence keeps the studio's deadline.
     if (!measuring) view->setStepDeadlineMs(20000);
 
-    // One step (the F key's action) until every pane shows the frame (`settledMs`, the 3D
-    // view's draw not included) and the 3D view has drawn it (`shownMs`); window composites
-    // counted as the 3D view's rendered() (it follows every composite of the window).
+    // One step (the F key's action) until every pane has the frame (`settledMs`, when the
+    // last piece came in: the composite and the 3D view's draw not included) and the 3D view has
+    // drawn it (`shownMs`); window composites counted as the 3D view's rendered() (it follows every
+    // composite of the window).
     struct StepRun {
       Stats settledMs, shownMs, guiCpu, processCpu, composites;
       long draws = 0;
@@ -275,10 +276,15 @@ class FrameStepGlTest : public QObject {
       QCOMPARE(w.playback()->currentFrame(), frame);
       const int video = view->videoFrameForCurrentTime();
       double atLidar = -1, atVideo = -1, atBodies = -1, atOverlay = -1;
+      // The moment the last piece came in, not when the loop returns: after quit() the loop
+      // still delivers what was posted with the last piece (the composite and the 3D draw).
+      double settledMs = clock.nsecsElapsed() * 1e-6;
       if (!settled(frame, video)) {
         QEventLoop loop;
         auto check = [&] {
-          if (settled(frame, video)) loop.quit();
+          if (!settled(frame, video)) return;
+          settledMs = clock.nsecsElapsed() * 1e-6;
+          loop.quit();
         };
         auto piece = [&](double& at) {
           return [&] {
@@ -295,7 +301,6 @@ class FrameStepGlTest : public QObject {
         loop.exec();
         for (auto& conn : c) disconnect(conn);
       }
-      const double settledMs = clock.nsecsElapsed() * 1e-6;
       run.settledMs.values.push_back(settledMs);
       if (settledMs > run.slowestMs) {
         run.slowestMs = settledMs;
@@ -333,7 +338,7 @@ class FrameStepGlTest : public QObject {
     };
     auto printRun = [&](const char* what, const StepRun& run, int steps) {
       qInfo(
-          "frame step %s over %d steps (%zu-point frames, %s video): every pane updated after "
+          "frame step %s over %d steps (%zu-point frames, %s video): every pane's data in after "
           "median %.1f ms, max %.1f ms wall, shown by the 3D view too after median %.1f ms, "
           "mean %.1f ms, max %.1f ms; window composites per step mean %.2f, max %.0f; 3D draws "
           "per step %.2f; GUI thread CPU mean %.1f ms max %.1f ms; process CPU (all threads) "
