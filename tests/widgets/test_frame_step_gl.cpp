@@ -287,7 +287,7 @@ class FrameStepGlTest : public QObject {
           loop.quit();
         };
         auto piece = [&](double& at) {
-          return [&] {
+          return [&at, &check, &clock] {
             at = clock.nsecsElapsed() * 1e-6;
             check();
           };

@@ -43,6 +43,10 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
   renderer_->SetBackground(0.11, 0.12, 0.14);
   renderer_->SetBackground2(0.22, 0.24, 0.28);
   renderer_->GradientBackgroundOn();
+  auto shown = [this] {  // an OpenGL host drew and showed a frame
+    glRenderQueued_ = false;
+    emit rendered();
+  };
   switch (backend_) {
     case Backend::OpenGL:
       // A native X window VTK draws into keeps the main window on Qt's raster backing store;
@@ -50,19 +54,13 @@ ViewportWidget::ViewportWidget(Backend backend, QWidget* parent)
       if (qEnvironmentVariable("S4D_VIEWPORT") != QLatin1String("qopenglwidget")) {
         native_ = new VtkNativeWidget(this);
         native_->renderWindow()->AddRenderer(renderer_);
-        connect(native_, &VtkNativeWidget::frameShown, this, [this] {
-          glRenderQueued_ = false;
-          emit rendered();
-        });
+        connect(native_, &VtkNativeWidget::frameShown, this, shown);
         surface_ = native_;
         break;
       }
       gl_ = new VtkGlWidget(this);
       gl_->renderWindow()->AddRenderer(renderer_);
-      connect(gl_, &QOpenGLWidget::frameSwapped, this, [this] {
-        glRenderQueued_ = false;
-        emit rendered();
-      });
+      connect(gl_, &QOpenGLWidget::frameSwapped, this, shown);
       surface_ = gl_;
       break;
     case Backend::Offscreen:

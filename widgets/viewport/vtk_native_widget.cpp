@@ -3,12 +3,11 @@
 #include <vtkCommand.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkRenderWindow.h>
-#include <vtkUnsignedCharArray.h>
 #include <QEvent>
 #include <QGuiApplication>
-#include <cstring>
 
 #include "widgets/viewport/interactor_style.h"
+#include "widgets/viewport/vtk_window_image.h"
 
 namespace s4d::ui {
 
@@ -71,18 +70,13 @@ bool VtkNativeWidget::ensureInitialized() {
   return true;
 }
 
-void VtkNativeWidget::renderNow() {
-  if (ensureInitialized()) interactor_->Render();
-}
-
 void VtkNativeWidget::paintEvent(QPaintEvent*) {
   // An update or an expose: either way the window's pixels must be drawn again (X keeps no
   // copy of them), so VTK renders.
-  if (!initialized_) {
-    ensureInitialized();
-    return;
-  }
-  renderNow();
+  if (initialized_)
+    interactor_->Render();
+  else
+    ensureInitialized();  // renders once
 }
 
 void VtkNativeWidget::resizeEvent(QResizeEvent*) {
@@ -100,21 +94,9 @@ void VtkNativeWidget::updateSize() {
 }
 
 QImage VtkNativeWidget::grabImage() {
-  if (!initialized_ && !ensureInitialized()) return {};
-  renderNow();
-  const int* size = window_->GetSize();
-  const int w = size[0], h = size[1];
-  if (w <= 0 || h <= 0) return {};
-  vtkNew<vtkUnsignedCharArray> rgb;
-  // VTK's own framebuffer, not the X window: right whatever overlaps the window.
-  window_->GetPixelData(0, 0, w - 1, h - 1, 0, rgb, 0);
-  QImage img(w, h, QImage::Format_RGB888);
-  const unsigned char* src = rgb->GetPointer(0);
-  for (int y = 0; y < h; ++y)  // VTK rows start at the bottom
-    std::memcpy(img.scanLine(h - 1 - y), src + static_cast<std::size_t>(y) * w * 3,
-                static_cast<std::size_t>(w) * 3);
-  img.setDevicePixelRatio(devicePixelRatioF());
-  return img;
+  if (!ensureInitialized()) return {};
+  interactor_->Render();
+  return vtkWindowImage(window_, devicePixelRatioF());
 }
 
 void VtkNativeWidget::onRenderEnd(vtkObject*, unsigned long, void*) {

@@ -45,7 +45,6 @@ class VtkNativeWidget : public QWidget {
 
  private:
   bool ensureInitialized();
-  void renderNow();
   void updateSize();
   void onCursorChanged(vtkObject*, unsigned long, void* callData);
   void onCreateTimer(vtkObject*, unsigned long, void*);

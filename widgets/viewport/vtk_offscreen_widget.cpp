@@ -1,14 +1,13 @@
 #include "widgets/viewport/vtk_offscreen_widget.h"
 
-#include <QPainter>
-#include <cstring>
-#include <QTimer>
 #include <vtkCommand.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkRenderWindow.h>
-#include <vtkUnsignedCharArray.h>
+#include <QPainter>
+#include <QTimer>
 
 #include "widgets/viewport/interactor_style.h"
+#include "widgets/viewport/vtk_window_image.h"
 
 namespace s4d::ui {
 
@@ -33,8 +32,12 @@ VtkOffscreenWidget::~VtkOffscreenWidget() {
   window_->Finalize();
 }
 
-vtkRenderWindow* VtkOffscreenWidget::renderWindow() const { return window_; }
-vtkGenericRenderWindowInteractor* VtkOffscreenWidget::interactor() const { return interactor_.Get(); }
+vtkRenderWindow* VtkOffscreenWidget::renderWindow() const {
+  return window_;
+}
+vtkGenericRenderWindowInteractor* VtkOffscreenWidget::interactor() const {
+  return interactor_.Get();
+}
 
 void VtkOffscreenWidget::requestRender() {
   if (pending_) return;
@@ -51,16 +54,7 @@ void VtkOffscreenWidget::renderNow() {
 void VtkOffscreenWidget::onRendered(vtkObject*, unsigned long, void*) {
   if (grabbing_) return;
   grabbing_ = true;
-  const int* size = window_->GetSize();
-  const int w = size[0], h = size[1];
-  vtkNew<vtkUnsignedCharArray> rgb;
-  window_->GetPixelData(0, 0, w - 1, h - 1, 0, rgb, 0);
-  QImage img(w, h, QImage::Format_RGB888);
-  const unsigned char* src = rgb->GetPointer(0);
-  for (int y = 0; y < h; ++y)  // VTK rows start at the bottom
-    std::memcpy(img.scanLine(h - 1 - y), src + static_cast<std::size_t>(y) * w * 3, w * 3);
-  img.setDevicePixelRatio(devicePixelRatioF());
-  image_ = std::move(img);
+  image_ = vtkWindowImage(window_, devicePixelRatioF());
   grabbing_ = false;
   update();
 }
