@@ -8,6 +8,7 @@
 #include <ceres/rotation.h>
 
 #include "core/base/error.h"
+#include "core/fit/ceres_log.h"
 
 namespace s4d::fit {
 namespace {
@@ -256,8 +257,9 @@ std::vector<CameraFrameRefinement> refineCameraPerFrame(
     so.num_threads = 1;
     const double keypointCostBefore = keypointCost(problem, keypointBlocks);
     ceres::Solver::Summary summary;
+    routeCeresLogToStudioLog();
     ceres::Solve(so, &problem, &summary);
-    bool finite = true;
+    bool finite = summary.IsSolutionUsable();
     for (const double v : x) finite = finite && std::isfinite(v);
     if (!finite) continue;  // keep the calibration
     Eigen::Isometry3d d = Eigen::Isometry3d::Identity();

@@ -40,15 +40,20 @@ struct PosedContext {
   }
 };
 
-// Scales a residual vector so its squared norm is the Cauchy cost s^2 log(1 + |r|^2 / s^2).
+// Scales a residual vector so its squared norm is the Cauchy cost s^2 log(1 + |r|^2 / s^2):
+// r *= sqrt(log1p(u) / u) with u = |r|^2 / s^2. The factor tends to 1 as u -> 0 and is taken
+// as 1 below u = 1e-12 (an error of u / 2). Written as s sqrt(log(1 + u)) / |r| it was 0 for
+// u under the double epsilon (log(1 + u) rounds to 0) with an infinite derivative: a point a
+// nanometre from its plane made Ceres stop on a non-finite Jacobian.
 template <typename T>
 void cauchy(T* r, int n, double s) {
   T r2(0);
   for (int k = 0; k < n; ++k) r2 += r[k] * r[k];
-  if (!(r2 > T(1e-20))) return;  // Cauchy is quadratic at 0
-  using std::log;
+  const T u = r2 / T(s * s);
+  if (!(u > T(1e-12))) return;  // quadratic there
+  using std::log1p;
   using std::sqrt;
-  const T f = T(s) * sqrt(log(T(1) + r2 / T(s * s))) / sqrt(r2);
+  const T f = sqrt(log1p(u) / u);
   for (int k = 0; k < n; ++k) r[k] *= f;
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/body/lbs.h"
+#include "core/fit/ceres_log.h"
 #include "core/fit/fit_residuals.h"
 #include "core/fit/floor_lift.h"
 #include "core/fit/frame_geometry.h"
@@ -419,6 +420,25 @@ void liftSunkFeet(const FitInput& input, const BodyGeometry& g, const PoseLayout
   for (int i = 0; i < n; ++i) v.x[i][5] += lift[i];
 }
 
+// Why the solve's result is no fit (a non-finite variable or loss, or no progress at the
+// iteration limit); empty when it is one.
+std::string resultProblem(const FitResult& r, const Variables& v) {
+  const auto finite = [](const auto& blocks) {
+    for (const auto& b : blocks)
+      for (const double x : b)
+        if (!std::isfinite(x)) return false;
+    return true;
+  };
+  if (!finite(v.x) || !finite(v.q)) return "the solve produced a non-finite pose or translation";
+  if (!std::isfinite(r.initial.total())) return "the initial loss is not finite";
+  if (!std::isfinite(r.final.total())) return "the final loss is not finite";
+  // Stopped at the iteration limit without lowering the loss: not a fit.
+  if (r.termination == "NO_CONVERGENCE" && !(r.final.total() < r.initial.total()))
+    return "did not converge: the loss stayed at " + std::to_string(r.initial.total()) + " after " +
+           std::to_string(r.iterations) + " iterations";
+  return {};
+}
+
 }  // namespace
 
 FitResult fitSegment(const FitInput& input, int first, int last, const FitOptions& options,
@@ -443,6 +463,7 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
   for (int i = 0; i < n; ++i)
     result.frameDataRmsImu[i] =
         dataRms(input.frames[first + i], FramePlacer(g, layout, g.frames[i], v.x[i], nullptr));
+  const Variables imuStart = v;  // what a failed solve falls back to
   if (options.initFromPoints) {
     const std::vector<Eigen::Vector3d> offsets = pointsInitOffsets(input, g, first);
     for (int i = 0; i < n; ++i)
@@ -467,12 +488,24 @@ FitResult fitSegment(const FitInput& input, int first, int last, const FitOption
     CancelCallback cb(job, b, b + 0.8 / options.outerRounds, options.iterations);
     so.callbacks.push_back(&cb);
     ceres::Solver::Summary summary;
+    routeCeresLogToStudioLog();
     ceres::Solve(so, &rp.problem(), &summary);
     job.throwIfCancelled();
     result.iterations += static_cast<int>(summary.iterations.size());
+    result.termination = ceres::TerminationTypeToString(summary.termination_type);
+    if (!summary.IsSolutionUsable()) {
+      result.failure = "round " + std::to_string(round + 1) + ": " + summary.message;
+      break;
+    }
     if (round + 1 == options.outerRounds) result.final = rp.evaluate();
   }
-  if (options.liftSunkFeet) liftSunkFeet(input, g, layout, options, v);
+  if (!result.failed()) result.failure = resultProblem(result, v);
+  if (result.failed()) {
+    v = imuStart;
+    result.final = result.initial;
+  } else if (options.liftSunkFeet) {
+    liftSunkFeet(input, g, layout, options, v);
+  }
   result.poses.resize(n);
   result.trans.resize(n);
   result.frameDataRms.resize(n);

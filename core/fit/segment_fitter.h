@@ -12,6 +12,7 @@
 // orientation and the frame-to-frame translation near the IMU's.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,6 +43,11 @@ struct FitResult {
   LossTerms initial, final;
   int iterations = 0;
   double seconds = 0;
+  // Why the solve failed (a non-finite residual, Ceres' own failure, a non-finite or worse
+  // result), empty when it succeeded. A failed segment's poses are the IMU's.
+  std::string failure;
+  std::string termination;  // Ceres' termination of the last round ("CONVERGENCE", ...)
+  bool failed() const { return !failure.empty(); }
   std::size_t size() const { return poses.size(); }
 };
 

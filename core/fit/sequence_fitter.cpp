@@ -59,7 +59,8 @@ SequenceFitResult fitSequence(const FitInput& input, int first, int last, const 
   for (std::size_t s = 0; s < plan.size(); ++s) {
     SubJobContext sub(job, double(s) / plan.size(), double(s + 1) / plan.size());
     BoundaryAnchor anchor;
-    const bool joined = s > 0;
+    // A failed neighbour (its frames hold the IMU motion) neither anchors nor blends.
+    const bool joined = s > 0 && !out.segments.back().failed();
     if (joined) {
       anchor.first = plan[s].first;
       for (int f = plan[s].first; f <= plan[s - 1].last; ++f) {
@@ -69,10 +70,11 @@ SequenceFitResult fitSequence(const FitInput& input, int first, int last, const 
     }
     FitResult r =
         fitSegment(input, plan[s].first, plan[s].last, options, sub, joined ? &anchor : nullptr);
-    const int shared = joined ? plan[s - 1].last - plan[s].first + 1 : 0;
+    const int shared = s > 0 ? plan[s - 1].last - plan[s].first + 1 : 0;
     for (int i = 0; i < static_cast<int>(r.size()); ++i) {
       const int f = plan[s].first + i - first;
-      if (i < shared) {
+      if (i < shared && r.failed()) continue;  // the overlap keeps the previous segment's
+      if (i < shared && joined) {
         const double w = double(i + 1) / (shared + 1);  // 0 -> previous, 1 -> this segment
         out.poses[f] = blendPose(out.poses[f], r.poses[i], w);
         out.trans[f] = (1 - w) * out.trans[f] + w * r.trans[i];
