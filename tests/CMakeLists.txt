@@ -23,8 +23,13 @@ target_compile_definitions(s4d_testsupport PUBLIC
   S4D_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # One test executable per core module: tests/core/<module>/*.cpp.
-foreach(_m IN ITEMS base model pickle npz pointcloud formats labels video body project sequence
-                    points synth sync calib track eval overlay mocap detect mapping fit export commands)
+# The module lists are written once here: every core module's tests, and the modules whose
+# tests run on generated captures (they link the generator and the per-executable cache).
+set(s4d_test_modules base model pickle npz pointcloud formats labels video body project sequence
+    points synth sync calib track eval overlay mocap detect mapping fit export pipeline commands)
+set(s4d_generated_capture_modules synth sequence sync points calib track eval overlay detect
+    mapping fit export mocap pipeline commands)
+foreach(_m IN LISTS s4d_test_modules)
   s4d_gtest(${_m} DEPENDS s4d_${_m})
 endforeach()
 # Tests that use the synthetic generator as their oracle.
@@ -34,20 +39,12 @@ if(TARGET test_sync)
   target_link_libraries(test_sync PRIVATE s4d_synth)
 endif()
 
-# Modules whose tests run on generated captures.
-foreach(_m IN ITEMS points calib track eval overlay detect mapping fit export mocap commands)
-  if(TARGET test_${_m})
-    target_link_libraries(test_${_m} PRIVATE s4d_synth)
-  endif()
-endforeach()
-
 # Generated captures shared by the test processes of one executable (support/cached_capture.h).
 add_library(s4d_testcapture STATIC support/cached_capture.cpp)
 target_link_libraries(s4d_testcapture PUBLIC s4d_synth s4d_testsupport)
-foreach(_m IN ITEMS synth sequence sync points calib track eval overlay detect mapping fit export
-                    mocap commands)
+foreach(_m IN LISTS s4d_generated_capture_modules)
   if(TARGET test_${_m})
-    target_link_libraries(test_${_m} PRIVATE s4d_testcapture)
+    target_link_libraries(test_${_m} PRIVATE s4d_synth s4d_testcapture)
   endif()
 endforeach()
 

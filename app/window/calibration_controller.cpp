@@ -15,9 +15,9 @@
 #include "app/window/action_registry.h"
 #include "app/window/main_window.h"
 #include "app/window/review_panes_controller.h"
-#include "app/window/scene_layer_data.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
+#include "core/pipeline/scene_layer_data.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/points/ground_plane.h"
 #include "core/project/command.h"
@@ -36,8 +36,8 @@ QString tr(const char* text) {
 
 // The ground fit's input: the scene map level nearest 0.1 m voxels (enough points for a
 // plane, few enough to copy), else the LiDAR frame at the playhead.
-std::shared_ptr<const PointCloud> groundCloud(const SceneLayerData* data, const Sequence& seq,
-                                              int frame, QString& source) {
+std::shared_ptr<const PointCloud> groundCloud(const pipeline::SceneLayerData* data,
+                                              const Sequence& seq, int frame, QString& source) {
   if (data && data->sceneLod && !data->sceneLod->levels.empty()) {
     const auto& levels = data->sceneLod->levels;
     std::size_t best = 0;
@@ -415,7 +415,7 @@ bool CalibrationController::setGroundHeight(double height) {
 
 bool CalibrationController::alignImu() {
   if (!ready(tr("align the IMU"))) return false;
-  const SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
+  const pipeline::SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
   if (!data || data->imu.empty()) {
     fail(tr("Cannot align the IMU: no IMU motion (label file second_person) is loaded."));
     return false;

@@ -1,5 +1,5 @@
 #pragma once
-// Camera calibration in the GUI (issue 6): the Calibration dock and menu. In pick mode a
+// Camera calibration in the GUI: the Calibration dock and menu. In pick mode a
 // click in the video pane (VideoPane::pixelPicked) and a click in the 3D view (the scene
 // layers' picker, snapped to the scene map or the LiDAR frame) make one 2D-3D pair, in
 // either order; the pair is stored with its video and LiDAR frames as one undoable command.

@@ -21,11 +21,11 @@
 #include "app/window/main_window.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/base/log.h"
-#include "core/commands/capture_labels.h"
-#include "core/commands/capture_steps.h"
 #include "core/mapping/map_input.h"
 #include "core/mapping/refined_trajectory.h"
 #include "core/mapping/trajectory_review.h"
+#include "core/pipeline/capture_labels.h"
+#include "core/pipeline/capture_steps.h"
 #include "core/project/command.h"
 #include "core/sequence/capture_status.h"
 #include "core/sequence/sequence.h"
@@ -191,7 +191,7 @@ int CaptureController::buildSceneMap(const CaptureMapSettings& settings) {
                   tr("%1: the map needs lidar_data/lidar_frames_rot/ and lidar_trajectory.txt")
                       .arg(qs(seq->layout().root))),
            0;
-  auto request = std::make_shared<capture::MapBuildRequest>();
+  auto request = std::make_shared<pipeline::MapBuildRequest>();
   request->sequence = seq->layout().root;
   request->map.voxelSize = settings.voxel;
   request->map.frameStride = settings.frameStride;
@@ -204,8 +204,8 @@ int CaptureController::buildSceneMap(const CaptureMapSettings& settings) {
   } catch (const std::exception& e) {
     return refuse("map", QString::fromUtf8(e.what())), 0;
   }
-  if (!mayWrite(qs(capture::defaultMapPath(request->sequence))) ||
-      (settings.mesh && !mayWrite(qs(capture::defaultMeshPath(request->sequence)))))
+  if (!mayWrite(qs(pipeline::defaultMapPath(request->sequence))) ||
+      (settings.mesh && !mayWrite(qs(pipeline::defaultMeshPath(request->sequence)))))
     return refuse("map", tr("The scene map was not rebuilt: its file exists.")), 0;
   request->overwrite = true;
   if (ProjectSession* project = window_->project()) {
@@ -215,11 +215,11 @@ int CaptureController::buildSceneMap(const CaptureMapSettings& settings) {
       return refuse("map", QString::fromUtf8(e.what())), 0;
     }
   }
-  auto outcome = std::make_shared<capture::MapBuildOutcome>();
+  auto outcome = std::make_shared<pipeline::MapBuildOutcome>();
   return submit(
       "map", tr("Building the scene map"),
       [request, outcome](JobContext& job) {
-        *outcome = capture::buildSceneMapFiles(*request, job);
+        *outcome = pipeline::buildSceneMapFiles(*request, job);
       },
       [outcome] {
         QString m = tr("Scene map: %1 points from %2 frames (%3 voxels carved) -> %4")
@@ -278,17 +278,17 @@ int CaptureController::detectPeople(int stride) {
     return refuse("detect",
                   tr("%1: the sequence has no video (rgb_data/*.MP4)").arg(qs(seq->layout().root))),
            0;
-  auto request = std::make_shared<capture::DetectRequest>();
+  auto request = std::make_shared<pipeline::DetectRequest>();
   request->sequence = seq->layout().root;
   request->run.stride = stride;
-  if (!mayWrite(qs(capture::defaultDetectionsPath(request->sequence, false))))
+  if (!mayWrite(qs(pipeline::defaultDetectionsPath(request->sequence, false))))
     return refuse("detect", tr("The detections were not replaced: their file exists.")), 0;
   request->overwrite = true;
-  auto outcome = std::make_shared<capture::DetectOutcome>();
+  auto outcome = std::make_shared<pipeline::DetectOutcome>();
   return submit(
       "detect", tr("Detecting people"),
       [request, outcome](JobContext& job) {
-        *outcome = capture::detectPeopleToFile(*request, job);
+        *outcome = pipeline::detectPeopleToFile(*request, job);
       },
       [outcome] {
         return tr("Detect people: %1 boxes on %2 frames (%3 frames/s) -> %4; Tracks > Ctrl+T "
@@ -307,15 +307,15 @@ int CaptureController::convertBvh() {
   const fs::path bvh = seq->layout().mocapBvh;
   if (bvh.empty())
     return refuse("bvh", tr("%1: no BVH in mocap_data/").arg(qs(seq->layout().root))), 0;
-  auto request = std::make_shared<capture::BvhConvertRequest>();
+  auto request = std::make_shared<pipeline::BvhConvertRequest>();
   request->bvh = bvh;
-  if (!mayWrite(qs(capture::defaultMotionPath(bvh))))
+  if (!mayWrite(qs(pipeline::defaultMotionPath(bvh))))
     return refuse("bvh", tr("The IMU motion was not replaced: its file exists.")), 0;
   request->overwrite = true;
-  auto outcome = std::make_shared<capture::BvhConvertOutcome>();
+  auto outcome = std::make_shared<pipeline::BvhConvertOutcome>();
   return submit(
       "bvh", tr("Converting the BVH to SMPL"),
-      [request, outcome](JobContext& job) { *outcome = capture::convertBvhToFile(*request, job); },
+      [request, outcome](JobContext& job) { *outcome = pipeline::convertBvhToFile(*request, job); },
       [outcome] {
         return tr("BVH to SMPL: %1 skeleton, %2 frames at %3 fps -> %4")
             .arg(QString::fromStdString(outcome->result.map.family))
@@ -335,23 +335,23 @@ int CaptureController::writeLabels() {
                                "to SMPL first")
                                 .arg(qs(layout.root))),
            0;
-  auto request = std::make_shared<capture::CaptureLabelsRequest>();
+  auto request = std::make_shared<pipeline::CaptureLabelsRequest>();
   request->sequence = layout.root;
   if (ProjectSession* project = window_->project()) {
     try {  // the IMU clock, R_WI and accepted refined poses, read here on the GUI thread
-      capture::readProjectInputs(project->store(), *request);
+      pipeline::readProjectInputs(project->store(), *request);
     } catch (const std::exception& e) {
       return refuse("labels", QString::fromUtf8(e.what())), 0;
     }
   }
-  if (!mayWrite(qs(capture::defaultLabelsPath(request->sequence))))
+  if (!mayWrite(qs(pipeline::defaultLabelsPath(request->sequence))))
     return refuse("labels", tr("The labels were not replaced: their file exists.")), 0;
   request->overwrite = true;
-  auto outcome = std::make_shared<capture::CaptureLabelsOutcome>();
+  auto outcome = std::make_shared<pipeline::CaptureLabelsOutcome>();
   return submit(
       "labels", tr("Writing the labels"),
       [request, outcome](JobContext& job) {
-        *outcome = capture::writeCaptureLabels(*request, job);
+        *outcome = pipeline::writeCaptureLabels(*request, job);
       },
       [outcome] {
         QString m = tr("Labels: %1 of %2 LiDAR frames with the IMU motion%3%4, %5 with performer "

@@ -1,7 +1,7 @@
 #pragma once
 // The Capture menu: the raw-capture steps inside the studio, each on the job runner
 // (progress in the status bar, Esc cancels, errors name the file), through the same core
-// functions as the headless commands (core/commands/capture_steps.h, core/mapping):
+// functions as the headless commands (core/pipeline/capture_steps.h, core/mapping):
 //   Build scene map (Ctrl+Shift+M): voxel map and optional mesh next to the sequence; the
 //     sequence is reopened so the scene layer shows the new map.
 //   Check trajectory (Ctrl+Shift+T): flagged frames become review items and traj.refined

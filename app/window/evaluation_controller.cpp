@@ -202,7 +202,7 @@ void EvaluationController::show(std::shared_ptr<const MotionEvalResult> result,
 
 void EvaluationController::colourTrajectory() {
   SceneLayersController* layers = window_->sequenceView()->sceneLayers();
-  const SceneLayerData* data = layers->data();
+  const pipeline::SceneLayerData* data = layers->data();
   if (!result_ || !data || data->performerTrajectory.empty()) return;
   // One value per pose of the performer's trajectory: the G-MPJPE of its LiDAR frame; poses
   // without an evaluated frame take the nearest earlier value (the first one at the start).

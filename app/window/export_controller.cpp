@@ -81,6 +81,7 @@ int ExportController::startExport(const QString& folder, const ExportParts& part
       options.projectFile =
           snapshotProject(project->store(),
                           std::filesystem::path(scratch->path().toStdString()) / "export.s4dproj");
+      options.projectOrigin = project->store().file();
     } catch (const std::exception& e) {
       report(tr("Export failed"), QString::fromUtf8(e.what()), true);
       return 0;

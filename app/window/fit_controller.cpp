@@ -12,9 +12,7 @@
 
 #include "app/jobs/job_runner.h"
 #include "app/project/project_session.h"
-#include "app/window/accepted_fit_motion.h"
 #include "app/window/action_registry.h"
-#include "app/window/fit_preview_motion.h"
 #include "app/window/main_window.h"
 #include "app/window/review_panes_controller.h"
 #include "app/window/scene_layers_controller.h"
@@ -26,6 +24,8 @@
 #include "core/fit/fit_point_edits.h"
 #include "core/fit/fit_presets.h"
 #include "core/fit/sequence_fitter.h"
+#include "core/pipeline/accepted_fit_motion.h"
+#include "core/pipeline/fit_preview_motion.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
@@ -46,14 +46,14 @@ struct FitController::InputCache {
 
   std::shared_ptr<const fit::FitInput> get(const fs::path& seq, JobContext& job) {
     std::lock_guard lock(mutex);
-    const std::string now = fit::fitInputFingerprint(seq, nullptr);
+    const std::string now = pipeline::fitInputFingerprint(seq, nullptr);
     if (input && now == files) return input;
     input = std::make_shared<const fit::FitInput>(fit::loadFitInput(seq, {}, job));
     truth.reset();
     const fs::path gt = seq / "ground_truth" / "smpl_gt.npz";
     if (fs::exists(gt)) {
       try {
-        auto m = std::make_shared<SmplMotion>(readGroundTruthMotion(gt));
+        auto m = std::make_shared<SmplMotion>(pipeline::readGroundTruthMotion(gt));
         if (m->size() == input->frames.size()) truth = std::move(m);
       } catch (const std::exception& e) {
         log::warning("fit: no ground-truth errors: ", e.what());
@@ -66,34 +66,9 @@ struct FitController::InputCache {
 
 namespace {
 
-SmplMotion motionSlice(const std::vector<SmplPose>& poses,
-                       const std::vector<Eigen::Vector3d>& trans,
-                       const std::array<double, 10>& betas) {
-  SmplMotion m;
-  m.poses = poses;
-  m.trans = trans;
-  m.betas = betas;
-  return m;
-}
-
-// G-MPJPE (mm) of the IMU motion and of the record against the truth on its frames.
-void addTruthErrors(fit::FitRecord& r, const fit::FitInput& in, const SmplMotion& truth) {
-  SmplMotion t, imu;
-  t.betas = imu.betas = in.betas;
-  for (int i = r.first; i <= r.last; ++i) {
-    t.poses.push_back(truth.poses[static_cast<std::size_t>(i)]);
-    t.trans.push_back(truth.trans[static_cast<std::size_t>(i)]);
-    imu.poses.push_back(in.frames[static_cast<std::size_t>(i)].imuPose);
-    imu.trans.push_back(in.frames[static_cast<std::size_t>(i)].imuTrans);
-  }
-  r.imuGlobalMpjpe = eval::compareMotions(*in.model, imu, t, false).meanGlobalMpjpe;
-  r.fitGlobalMpjpe =
-      eval::compareMotions(*in.model, motionSlice(r.poses, r.trans, in.betas), t, false)
-          .meanGlobalMpjpe;
-}
-
-QString metricsText(const fit::FitSummary& s) {
+QString metricsText(const pipeline::FitSummary& s) {
   QStringList parts;
+  if (!s.failure.empty()) parts << QObject::tr("failed: %1").arg(QString::fromStdString(s.failure));
   if (s.imuGlobalMpjpe && s.fitGlobalMpjpe)
     parts << QObject::tr("G-MPJPE %1 -> %2 mm")
                  .arg(*s.imuGlobalMpjpe, 0, 'f', 1)
@@ -212,7 +187,7 @@ bool FitController::fitLoopRange() {
 }
 
 bool FitController::fitFrames(int firstFrame, int lastFrame) {
-  const SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
+  const pipeline::SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
   const Sequence* seq = window_->sequenceView()->sequence();
   ProjectSession* project = window_->project();
   if (!seq || !project || !data || data->imu.empty()) {
@@ -234,8 +209,8 @@ bool FitController::fitFrames(int firstFrame, int lastFrame) {
     return false;
   }
   try {
-    r.fingerprint = fit::fitInputFingerprint(seq->layout().root, &project->store());
-    r.edits = fit::readHumanPointEdits(project->store());
+    r.fingerprint = pipeline::fitInputFingerprint(seq->layout().root, &project->store());
+    r.edits = pipeline::readHumanPointEdits(project->store());
     r.projectFile = project->store().file().string();
   } catch (const std::exception& e) {
     setStatus(QString::fromUtf8(e.what()));
@@ -256,7 +231,7 @@ void FitController::startNext() {
   }
   running_ = queue_.front();
   queue_.pop_front();
-  auto records = std::make_shared<std::vector<fit::FitRecord>>();
+  auto records = std::make_shared<std::vector<pipeline::FitRecord>>();
   const fs::path root = seq->layout().root;
   const auto cache = cache_;
   const Request req = running_;
@@ -278,9 +253,9 @@ void FitController::startNext() {
         const fit::SequenceFitResult r =
             fit::fitSequence(*input, req.first, req.last, options, fitJob);
         for (const fit::FitResult& s : r.segments) {
-          records->push_back(
-              fit::makeFitRecord(s, r.poses, r.trans, r.first, *input, "joint", req.fingerprint));
-          if (cache->truth) addTruthErrors(records->back(), *input, *cache->truth);
+          records->push_back(pipeline::makeFitRecord(s, r.poses, r.trans, r.first, *input, "joint",
+                                                     req.fingerprint));
+          if (cache->truth) pipeline::addTruthErrors(records->back(), *input, *cache->truth);
         }
       },
       [this, records, root] {
@@ -290,15 +265,22 @@ void FitController::startNext() {
         ProjectSession* project = now && now->layout().root == root ? window_->project() : nullptr;
         QString last;
         if (project) {
-          for (const fit::FitRecord& r : *records) {
-            project->push(fit::storeFitRecordCommand(r));
+          for (const pipeline::FitRecord& r : *records) {
+            project->push(pipeline::storeFitRecordCommand(r));
             last = QString::fromStdString(r.key);
           }
         }
         if (!last.isEmpty()) {
           previewKey_ = last;
-          setStatus(tr("Fitted %1 segment(s): review and accept (Alt+A) or reject (Alt+X).")
-                        .arg(records->size()));
+          int failed = 0;
+          for (const pipeline::FitRecord& r : *records) failed += r.state == "failed" ? 1 : 0;
+          setStatus(failed == 0
+                        ? tr("Fitted %1 segment(s): review and accept (Alt+A) or reject (Alt+X).")
+                              .arg(records->size())
+                        : tr("Fitted %1 segment(s), %2 failed (they keep the IMU motion and cannot "
+                             "be accepted; see the Fit dock): review the others (Alt+A / Alt+X).")
+                              .arg(records->size())
+                              .arg(failed));
           emit fitStored(last);
         }
         refresh();
@@ -323,7 +305,7 @@ bool FitController::accept(const QString& key) {
   ProjectSession* p = window_->project();
   if (!p || key.isEmpty()) return false;
   try {
-    p->push(fit::setFitStateCommand(p->store(), key.toStdString(), "accepted"));
+    p->push(pipeline::setFitStateCommand(p->store(), key.toStdString(), "accepted"));
   } catch (const std::exception& e) {
     setStatus(QString::fromUtf8(e.what()));
     return false;
@@ -335,7 +317,7 @@ bool FitController::reject(const QString& key) {
   ProjectSession* p = window_->project();
   if (!p || key.isEmpty()) return false;
   try {
-    p->push(fit::setFitStateCommand(p->store(), key.toStdString(), "rejected"));
+    p->push(pipeline::setFitStateCommand(p->store(), key.toStdString(), "rejected"));
   } catch (const std::exception& e) {
     setStatus(QString::fromUtf8(e.what()));
     return false;
@@ -343,7 +325,7 @@ bool FitController::reject(const QString& key) {
   return true;
 }
 
-bool FitController::isStale(const fit::FitSummary& s) const {
+bool FitController::isStale(const pipeline::FitSummary& s) const {
   return !s.fingerprint.empty() && !currentFingerprint_.empty() &&
          s.fingerprint != currentFingerprint_;
 }
@@ -360,24 +342,29 @@ void FitController::refresh() {
   currentFingerprint_.clear();
   if (p && seq) {
     try {
-      summaries_ = fit::readFitSummaries(p->store());
-      currentFingerprint_ = fit::fitInputFingerprint(seq->layout().root, &p->store());
+      summaries_ = pipeline::readFitSummaries(p->store());
+      currentFingerprint_ = pipeline::fitInputFingerprint(seq->layout().root, &p->store());
     } catch (const std::exception& e) {
       setStatus(QString::fromUtf8(e.what()));
     }
   }
   std::vector<ui::FitPanelRow> rows;
-  for (const fit::FitSummary& s : summaries_) {
+  for (const pipeline::FitSummary& s : summaries_) {
     QString state = QString::fromStdString(s.state);
     if (isStale(s)) state += tr(" (stale)");
     rows.push_back({QString::fromStdString(s.key), QString("%1..%2").arg(s.first).arg(s.last),
-                    state, metricsText(s), QString("%1 s").arg(s.seconds, 0, 'f', 1)});
+                    state, metricsText(s), QString("%1 s").arg(s.seconds, 0, 'f', 1),
+                    s.state != "failed"});
   }
   if (runningJob_)
-    rows.push_back(
-        {{}, QString("%1..%2").arg(running_.first).arg(running_.last), tr("running"), {}, {}});
+    rows.push_back({{},
+                    QString("%1..%2").arg(running_.first).arg(running_.last),
+                    tr("running"),
+                    {},
+                    {},
+                    false});
   for (const Request& r : queue_)
-    rows.push_back({{}, QString("%1..%2").arg(r.first).arg(r.last), tr("queued"), {}, {}});
+    rows.push_back({{}, QString("%1..%2").arg(r.first).arg(r.last), tr("queued"), {}, {}, false});
   const QString keep = previewKey_;
   panel_->setRows(rows);
   panel_->selectKey(keep);
@@ -388,9 +375,9 @@ void FitController::refresh() {
 
 void FitController::showPreview() {
   SceneLayersController* layers = window_->sequenceView()->sceneLayers();
-  const SceneLayerData* data = layers->data();
+  const pipeline::SceneLayerData* data = layers->data();
   ProjectSession* p = window_->project();
-  const fit::FitSummary* shown = nullptr;
+  const pipeline::FitSummary* shown = nullptr;
   for (const auto& s : summaries_)
     if (QString::fromStdString(s.key) == previewKey_) shown = &s;
   showCurves(shown);
@@ -401,14 +388,15 @@ void FitController::showPreview() {
   }
   try {
     // Re-read the motions only when the accepted set, the previewed fit or the data changed.
-    std::string signature = acceptedFitSignature(p->store()) + "#" +
+    std::string signature = pipeline::acceptedFitSignature(p->store()) + "#" +
                             std::to_string(reinterpret_cast<std::uintptr_t>(data));
     if (shown && shown->state != "rejected") signature += "#" + shown->key;
     if (signature == shownSignature_) return;
-    std::optional<fit::FitRecord> extra;
-    if (shown && shown->state != "rejected") extra = fit::readFitMotion(p->store(), shown->key);
-    layers->setAcceptedFitMotion(std::make_shared<const FrameMotion>(
-        fitPreviewMotion(*data, p->store(), extra ? &*extra : nullptr)));
+    std::optional<pipeline::FitRecord> extra;
+    if (shown && shown->state != "rejected")
+      extra = pipeline::readFitMotion(p->store(), shown->key);
+    layers->setAcceptedFitMotion(std::make_shared<const pipeline::FrameMotion>(
+        pipeline::fitPreviewMotion(*data, p->store(), extra ? &*extra : nullptr)));
     shownSignature_ = std::move(signature);
   } catch (const std::exception& e) {
     log::warning("fit preview: ", e.what());
@@ -417,15 +405,15 @@ void FitController::showPreview() {
   }
 }
 
-void FitController::showCurves(const fit::FitSummary* s) {
+void FitController::showCurves(const pipeline::FitSummary* s) {
   ui::PlotPanel* plots = window_->reviewPanes()->plotPanel();
-  const SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
+  const pipeline::SceneLayerData* data = window_->sequenceView()->sceneLayers()->data();
   if (!plots) return;
   if (!s || !data || s->frameDataRms.empty()) {
     plots->removePlot("fit.rms");
     return;
   }
-  const std::vector<int> frameOf = lidarFrameOfRow(data->imu);
+  const std::vector<int> frameOf = pipeline::lidarFrameOfRow(data->imu);
   const auto& times = window_->playback()->frameTimes();
   const auto curve = [&](const QString& name, const QColor& colour, const std::vector<double>& v) {
     ui::PlotCurve c{name, colour, {}, {}};

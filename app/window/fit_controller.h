@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/commands/fit_records.h"
 #include "core/fit/fit_options.h"
+#include "core/pipeline/fit_records.h"
 
 namespace s4d::ui {
 class FitPanel;
@@ -47,8 +47,8 @@ class FitController : public QObject {
   void preview(const QString& key);
 
   ui::FitPanel* panel() const { return panel_; }
-  const std::vector<fit::FitSummary>& summaries() const { return summaries_; }
-  bool isStale(const fit::FitSummary& s) const;
+  const std::vector<pipeline::FitSummary>& summaries() const { return summaries_; }
+  bool isStale(const pipeline::FitSummary& s) const;
   int pendingRequests() const { return static_cast<int>(queue_.size()) + (runningJob_ ? 1 : 0); }
   // The options new fits use (tests shorten them).
   fit::FitOptions& options() { return options_; }
@@ -74,7 +74,7 @@ class FitController : public QObject {
   void refresh();
   void startNext();
   void showPreview();
-  void showCurves(const fit::FitSummary* s);
+  void showCurves(const pipeline::FitSummary* s);
   void setStatus(const QString& text);
   void loadPresetFile();
 
@@ -84,7 +84,7 @@ class FitController : public QObject {
   int runningJob_ = 0;
   Request running_;
   std::shared_ptr<InputCache> cache_;
-  std::vector<fit::FitSummary> summaries_;
+  std::vector<pipeline::FitSummary> summaries_;
   std::string currentFingerprint_;
   QString previewKey_;
   QMetaObject::Connection projectConnection_;

@@ -8,12 +8,13 @@
 
 #include "app/jobs/job_runner.h"
 #include "app/project/project_session.h"
-#include "app/window/accepted_fit_motion.h"
 #include "app/window/action_registry.h"
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/base/log.h"
+#include "core/calib/stored_calibration.h"
 #include "core/export/export_inputs.h"
+#include "core/pipeline/accepted_fit_motion.h"
 #include "core/sequence/sequence.h"
 #include "widgets/common/latest_request_worker.h"
 #include "widgets/panels/plot_panel.h"
@@ -169,12 +170,13 @@ void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence
   plots_->clear();
   if (!sequence_) return;
   plots_->setTimeRange(panes_->timeline->visibleBegin(), panes_->timeline->visibleEnd());
-  auto result = std::make_shared<std::shared_ptr<const SequenceExtras>>();
+  auto result = std::make_shared<std::shared_ptr<const pipeline::SequenceExtras>>();
   auto seq = sequence_;
   extrasJob_ = jobs_->submit(
       tr("Reading overlays and plots"),
       [result, seq](JobContext& job) {
-        *result = std::make_shared<SequenceExtras>(loadSequenceExtras(*seq, job));
+        *result =
+            std::make_shared<pipeline::SequenceExtras>(pipeline::loadSequenceExtras(*seq, job));
       },
       [this, result, seq] {
         if (seq == sequence_) onExtras(*result);
@@ -182,7 +184,7 @@ void ReviewPanesController::setSequence(std::shared_ptr<const Sequence> sequence
       [](const QString&, bool) {});
 }
 
-void ReviewPanesController::onExtras(std::shared_ptr<const SequenceExtras> extras) {
+void ReviewPanesController::onExtras(std::shared_ptr<const pipeline::SequenceExtras> extras) {
   extrasJob_ = 0;
   extras_ = std::move(extras);
   const Sequence* seq = sequence_.get();
@@ -243,14 +245,15 @@ void ReviewPanesController::setProject(ProjectSession* project) {
 
 void ReviewPanesController::refreshClocksAndLanes() {
   if (!sequence_ || !extras_) return;
-  StreamClocks clocks = extras_->defaultClocks;
+  pipeline::StreamClocks clocks = extras_->defaultClocks;
   ProjectLaneData lanes;
   if (project_) {
     try {
-      applyProjectClocks(project_->store(), clocks);
+      pipeline::applyProjectClocks(project_->store(), clocks);
       lanes = readProjectLaneData(project_->store(), clocks);
-    } catch (const std::exception&) {
+    } catch (const std::exception& e) {
       // An unreadable project entry must not take the lanes down: the defaults stay.
+      log::warning("the timeline keeps the default clocks: ", e.what());
     }
   }
   view_->setLaneExtras(extras_->imuFrames, extras_->imuRate, extras_->overlay, std::move(lanes));
@@ -267,7 +270,7 @@ void ReviewPanesController::refreshCalibration() {
   if (extras_->overlay) lidarToCamera = extras_->overlay->lidarToCamera;
   if (project_) {
     try {
-      applyProjectCalibration(project_->store(), camera, lidarToCamera);
+      calib::applyStoredCalibration(project_->store(), camera, lidarToCamera);
     } catch (const std::exception& e) {
       log::warning("overlays keep the dataset's calibration: ", e.what());
     }
@@ -287,18 +290,18 @@ void ReviewPanesController::refreshCalibration() {
 void ReviewPanesController::refreshAcceptedFit() {
   if (fittedBodyOwner_) return;  // the owner shows the accepted fits with its preview
   SceneLayersController* layers = view_->sceneLayers();
-  const SceneLayerData* data = layers->data();
+  const pipeline::SceneLayerData* data = layers->data();
   if (!data || !project_) {
     acceptedFitSignature_.clear();
     if (layers->hasAcceptedFit()) layers->setAcceptedFitMotion(nullptr);
     return;
   }
   try {
-    const std::string signature = acceptedFitSignature(project_->store());
+    const std::string signature = pipeline::acceptedFitSignature(project_->store());
     if (signature == acceptedFitSignature_ && !signature.empty()) return;
     acceptedFitSignature_ = signature;
-    layers->setAcceptedFitMotion(
-        std::make_shared<const FrameMotion>(acceptedFitMotion(*data, project_->store())));
+    layers->setAcceptedFitMotion(std::make_shared<const pipeline::FrameMotion>(
+        pipeline::acceptedFitMotion(*data, project_->store())));
   } catch (const std::exception& e) {
     log::warning("no fitted (accepted) body: ", e.what());
     layers->setAcceptedFitMotion(nullptr);

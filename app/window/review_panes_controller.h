@@ -12,9 +12,9 @@
 #include <string>
 
 #include "app/project/project_session.h"
-#include "app/window/sequence_extras.h"
 #include "core/model/camera.h"
 #include "core/overlay/overlay_primitives.h"
+#include "core/pipeline/sequence_extras.h"
 
 class QMainWindow;
 
@@ -57,7 +57,7 @@ class ReviewPanesController : public QObject {
   void setLayers(const overlay::OverlayLayers& layers);
   ui::PlotPanel* plotPanel() const { return plots_; }
   bool extrasReady() const { return extras_ != nullptr; }
-  const SequenceExtras* extras() const { return extras_.get(); }
+  const pipeline::SequenceExtras* extras() const { return extras_.get(); }
   // The frames of the newest overlay handed to the video pane (-1 before any).
   int overlayVideoFrame() const { return shownVideoFrame_; }
   int overlayLidarFrame() const { return shownLidarFrame_; }
@@ -89,7 +89,7 @@ class ReviewPanesController : public QObject {
   void createActions(QMainWindow* window);
   void onFrameChanged(int frame, double time);
   void requestOverlay();
-  void onExtras(std::shared_ptr<const SequenceExtras> extras);
+  void onExtras(std::shared_ptr<const pipeline::SequenceExtras> extras);
   void refreshClocksAndLanes();
   void fillPlots();
   void refreshCalibration();
@@ -102,7 +102,7 @@ class ReviewPanesController : public QObject {
   ui::PlotPanel* plots_ = nullptr;
   QPointer<ProjectSession> project_;  // null once the window drops it
   std::shared_ptr<const Sequence> sequence_;
-  std::shared_ptr<const SequenceExtras> extras_;
+  std::shared_ptr<const pipeline::SequenceExtras> extras_;
   overlay::OverlayLayers layers_;
   std::shared_ptr<const overlay::TrackBoxes> trackBoxes_;
   std::unique_ptr<ui::LatestRequestWorker> worker_;

@@ -38,7 +38,7 @@ QString formatPoint(const QVector3D& p) {
 SceneLayersController::SceneLayersController(ui::ViewportWidget* viewport, ui::LayerPanel* panel,
                                              ui::PointCloudLayer* lidar,
                                              ui::TrajectoryLayer* sensorTrajectory, QObject* parent,
-                                             SceneLayerDataOptions options)
+                                             pipeline::SceneLayerDataOptions options)
     : QObject(parent),
       viewport_(viewport),
       panel_(panel),
@@ -168,9 +168,9 @@ void SceneLayersController::setSequence(std::shared_ptr<const Sequence> sequence
   loadWorker_->setHandler([this, seq = sequence_, job = loadJob_, options = options_,
                            generation](int) {
     try {
-      SceneLayerData loaded = loadSceneLayerData(*seq, options, *job);
+      pipeline::SceneLayerData loaded = pipeline::loadSceneLayerData(*seq, options, *job);
       if (loaded.sceneMesh) loaded.sceneMeshNormals = ui::meshVertexNormals(*loaded.sceneMesh);
-      auto data = std::make_shared<const SceneLayerData>(std::move(loaded));
+      auto data = std::make_shared<const pipeline::SceneLayerData>(std::move(loaded));
       QMetaObject::invokeMethod(
           this, [this, data, generation] { onDataLoaded(data, generation); }, Qt::QueuedConnection);
     } catch (const Cancelled&) {
@@ -203,7 +203,7 @@ void SceneLayersController::clear() {
   picker_->clearSelection();
 }
 
-void SceneLayersController::onDataLoaded(std::shared_ptr<const SceneLayerData> data,
+void SceneLayersController::onDataLoaded(std::shared_ptr<const pipeline::SceneLayerData> data,
                                          qulonglong generation) {
   if (generation != generation_) return;  // a newer sequence replaced it
   data_ = std::move(data);
@@ -235,12 +235,13 @@ void SceneLayersController::onDataLoaded(std::shared_ptr<const SceneLayerData> d
                               tr("no camera calibration (RGB_info or the project's)"));
   }
   bodyWorker_->setHandler([this, data = data_, generation](int frame) {
-    std::shared_ptr<const FrameMotion> fitted;
+    std::shared_ptr<const pipeline::FrameMotion> fitted;
     {
       std::lock_guard lock(fittedMutex_);
       fitted = fitted_;
     }
-    auto bodies = std::make_shared<const BodyMeshes>(bodiesAt(*data, frame, fitted.get()));
+    auto bodies = std::make_shared<const pipeline::BodyMeshes>(
+        pipeline::bodiesAt(*data, frame, fitted.get()));
     QMetaObject::invokeMethod(
         this, [this, bodies, generation] { onBodies(bodies, generation); }, Qt::QueuedConnection);
   });
@@ -262,9 +263,9 @@ void SceneLayersController::applyFrame() {
   static const std::vector<Eigen::Vector3f> kNone;
   human_->setPoints(f < data_->humanPoints.size() ? data_->humanPoints[f] : kNone, frame_);
   const auto& camera = frustumCamera();
-  const auto pose = camera
-                        ? cameraPoseAt(frustumLidarToCamera(), sequence_->lidarTrajectory(), frame_)
-                        : std::nullopt;
+  const auto pose =
+      camera ? pipeline::cameraPoseAt(frustumLidarToCamera(), sequence_->lidarTrajectory(), frame_)
+             : std::nullopt;
   if (pose)
     frustum_->setCamera(*camera, *pose, frame_);
   else
@@ -281,7 +282,7 @@ void SceneLayersController::applyFrame() {
   requestRender();
 }
 
-void SceneLayersController::onBodies(std::shared_ptr<const BodyMeshes> bodies,
+void SceneLayersController::onBodies(std::shared_ptr<const pipeline::BodyMeshes> bodies,
                                      qulonglong generation) {
   if (generation != generation_) return;
   if (bodies->frame == bodyFrameRequested_) bodyFrameRequested_ = -1;
@@ -298,7 +299,8 @@ void SceneLayersController::onBodies(std::shared_ptr<const BodyMeshes> bodies,
   emit bodiesShown(bodies->frame);
 }
 
-void SceneLayersController::setAcceptedFitMotion(std::shared_ptr<const FrameMotion> fitted) {
+void SceneLayersController::setAcceptedFitMotion(
+    std::shared_ptr<const pipeline::FrameMotion> fitted) {
   {
     std::lock_guard lock(fittedMutex_);
     fitted_ = std::move(fitted);

@@ -3,8 +3,8 @@
 // the scene's surface mesh (static, uploaded once), the performer's highlighted points, the SMPL
 // bodies (IMU, fitted, ground truth), the performer's trajectory, the camera frustum; owns the
 // layer panel's state, the follow-the-performer camera and the point picker. Sources load once per
-// sequence on a worker (loadSceneLayerData); bodies are skinned per frame on a second worker
-// (newest frame wins), so the GUI thread only copies vertices into the existing VTK arrays.
+// sequence on a worker (pipeline::loadSceneLayerData); bodies are skinned per frame on a second
+// worker (newest frame wins), so the GUI thread only copies vertices into the existing VTK arrays.
 
 #include <QObject>
 #include <QPointer>
@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "app/window/scene_layer_data.h"
+#include "core/pipeline/scene_layer_data.h"
 
 class QAction;
 
@@ -60,7 +60,7 @@ class SceneLayersController : public QObject {
   // may be null (tests).
   SceneLayersController(ui::ViewportWidget* viewport, ui::LayerPanel* panel,
                         ui::PointCloudLayer* lidar, ui::TrajectoryLayer* sensorTrajectory,
-                        QObject* parent = nullptr, SceneLayerDataOptions options = {});
+                        QObject* parent = nullptr, pipeline::SceneLayerDataOptions options = {});
   ~SceneLayersController() override;
 
   void setSequence(std::shared_ptr<const Sequence> sequence);
@@ -78,7 +78,7 @@ class SceneLayersController : public QObject {
   void registerActions(ActionRegistry& registry);
 
   // The project's accepted fits as the "fitted (accepted)" body (null or empty: none).
-  void setAcceptedFitMotion(std::shared_ptr<const FrameMotion> fitted);
+  void setAcceptedFitMotion(std::shared_ptr<const pipeline::FrameMotion> fitted);
   bool hasAcceptedFit() const { return fitted_ && !fitted_->empty(); }
 
   // The calibration the frustum is drawn with: the project's calib.intrinsics /
@@ -96,7 +96,7 @@ class SceneLayersController : public QObject {
                                     const QString& unit);
   const QString& performerTrajectoryQuantity() const { return performerQuantity_; }
 
-  const SceneLayerData* data() const { return data_.get(); }
+  const pipeline::SceneLayerData* data() const { return data_.get(); }
   ui::SceneMapLayer* sceneMap() const { return scene_.get(); }
   ui::SceneMeshLayer* sceneMesh() const { return mesh_.get(); }
   ui::HumanPointsLayer* humanPoints() const { return human_.get(); }
@@ -120,8 +120,8 @@ class SceneLayersController : public QObject {
   void pointPicked(QVector3D point, QString layer);
 
  private:
-  void onDataLoaded(std::shared_ptr<const SceneLayerData> data, qulonglong generation);
-  void onBodies(std::shared_ptr<const BodyMeshes> bodies, qulonglong generation);
+  void onDataLoaded(std::shared_ptr<const pipeline::SceneLayerData> data, qulonglong generation);
+  void onBodies(std::shared_ptr<const pipeline::BodyMeshes> bodies, qulonglong generation);
   void applyFrame();
   void followTo(const Eigen::Vector3d& target);
   void addPanelRows();
@@ -132,7 +132,7 @@ class SceneLayersController : public QObject {
   ui::LayerPanel* panel_;
   ui::PointCloudLayer* lidar_;
   ui::TrajectoryLayer* sensorTraj_;
-  SceneLayerDataOptions options_;
+  pipeline::SceneLayerDataOptions options_;
   std::unique_ptr<ui::SceneMapLayer> scene_;
   std::unique_ptr<ui::SceneMeshLayer> mesh_;
   std::unique_ptr<ui::HumanPointsLayer> human_;
@@ -144,8 +144,8 @@ class SceneLayersController : public QObject {
   std::unique_ptr<ui::InteractionDetail> detail_;  // after the layers: goes first
   std::shared_ptr<CancellableJobContext> loadJob_;
   std::shared_ptr<const Sequence> sequence_;
-  std::shared_ptr<const SceneLayerData> data_;
-  std::shared_ptr<const FrameMotion> fitted_;  // read by the body worker (guarded)
+  std::shared_ptr<const pipeline::SceneLayerData> data_;
+  std::shared_ptr<const pipeline::FrameMotion> fitted_;  // read by the body worker (guarded)
   mutable std::mutex fittedMutex_;
   // setCalibration's camera (replaces the label file's once set).
   std::optional<std::pair<std::optional<CameraIntrinsics>, Eigen::Matrix4d>> calibration_;

@@ -6,6 +6,7 @@
 #include "app/window/scene_layers_controller.h"
 #include "app/window/video_follow.h"
 #include "core/overlay/overlay_sources.h"
+#include "core/pipeline/video_overlay.h"
 #include "core/sequence/sequence.h"
 #include "core/video/video_frame_source.h"
 #include "widgets/common/composite_gate.h"
@@ -109,7 +110,7 @@ void SequenceViewController::setSequence(std::shared_ptr<const Sequence> sequenc
   trajectoryLayer_->setTrajectory(sequence_->lidarTrajectory());
   sceneLayers_->setSequence(sequence_);
   const auto& lt = sequence_->lidarTimes();
-  clocks_ = defaultStreamClocks(nullptr, lt.empty() ? 0.0 : lt.front());
+  clocks_ = pipeline::defaultStreamClocks(nullptr, lt.empty() ? 0.0 : lt.front());
   buildTimelineLanes();
   std::vector<double> times = sequence_->lidarTimes();
   if (times.empty() && !sequence_->lidarTrajectory().empty())
@@ -146,10 +147,10 @@ void SequenceViewController::waitForLidarIdle() {
 
 int SequenceViewController::videoFrameForTime(double masterTime) const {
   if (!video_ || !sequence_) return -1;
-  return video_->index().frameIndexAt(clocks_.video.model.toStream(masterTime));
+  return pipeline::videoFrameAtMasterTime(video_->index(), clocks_.video.model, masterTime);
 }
 
-void SequenceViewController::setStreamClocks(const StreamClocks& clocks) {
+void SequenceViewController::setStreamClocks(const pipeline::StreamClocks& clocks) {
   clocks_ = clocks;
   if (!sequence_) return;
   buildTimelineLanes();

@@ -10,9 +10,9 @@
 #include <memory>
 #include <vector>
 
-#include "app/window/stream_clocks.h"
 #include "app/window/timeline_lanes.h"
 #include "core/model/point_cloud.h"
+#include "core/pipeline/stream_clocks.h"
 
 namespace s4d {
 class Sequence;
@@ -55,8 +55,8 @@ class SequenceViewController : public QObject {
   ~SequenceViewController() override;
 
   // The video source may be null (no video, or it failed to open: `videoProblem` says why).
-  void setSequence(std::shared_ptr<const Sequence> sequence, std::shared_ptr<VideoFrameSource> video,
-                   const QString& videoProblem = {});
+  void setSequence(std::shared_ptr<const Sequence> sequence,
+                   std::shared_ptr<VideoFrameSource> video, const QString& videoProblem = {});
   void clear();
   // Master times of the bookmarks, shown as their own timeline lane.
   void setBookmarks(std::vector<double> times);
@@ -66,12 +66,12 @@ class SequenceViewController : public QObject {
 
   // How the video and IMU clocks map to master time (the video pane and lanes follow).
   // Until set, the video is assumed to start with the first LiDAR frame.
-  void setStreamClocks(const StreamClocks& clocks);
-  const StreamClocks& streamClocks() const { return clocks_; }
+  void setStreamClocks(const pipeline::StreamClocks& clocks);
+  const pipeline::StreamClocks& streamClocks() const { return clocks_; }
   // Lanes beyond LiDAR/video/bookmarks: IMU frames, tracks (from the overlay inputs), and
   // what the project holds (peaks, segments, review items).
-  void setLaneExtras(int imuFrames, double imuRate, std::shared_ptr<const overlay::OverlayInputs> tracks,
-                     ProjectLaneData project);
+  void setLaneExtras(int imuFrames, double imuRate,
+                     std::shared_ptr<const overlay::OverlayInputs> tracks, ProjectLaneData project);
   // The LiDAR frame the 3D view shows now (-1 before the first one arrived).
   int shownLidarFrame() const;
   // The video frame that belongs to the current master time (-1 without video).
@@ -118,13 +118,13 @@ class SequenceViewController : public QObject {
   std::unique_ptr<ui::LatestRequestWorker> cloudWorker_;
   std::unique_ptr<SceneLayersController> sceneLayers_;  // after the layers: goes first
   std::vector<double> bookmarks_;
-  StreamClocks clocks_;
+  pipeline::StreamClocks clocks_;
   LaneInputs laneExtras_;
   std::shared_ptr<const overlay::OverlayInputs> laneTracks_;
   int wantedVideoFrame_ = -1;
   int wantedLidarFrame_ = -1;
-  int videoInFlight_ = -1;      // the wanted video frame until it (or its error) arrives
-  int lidarFailedFrame_ = -1;   // the last LiDAR frame that failed to load
+  int videoInFlight_ = -1;     // the wanted video frame until it (or its error) arrives
+  int lidarFailedFrame_ = -1;  // the last LiDAR frame that failed to load
   bool cameraInitialized_ = false;
   std::vector<std::function<bool()>> extraPieces_;
   QPointer<ui::CompositeGate> gate_;  // a child of the window

@@ -236,7 +236,7 @@ std::optional<sync::PeakStream> SyncController::selectedLaneStream() const {
 }
 
 double SyncController::toStreamTime(sync::PeakStream stream, double masterTime) const {
-  const StreamClocks& clocks = window_->sequenceView()->streamClocks();
+  const pipeline::StreamClocks& clocks = window_->sequenceView()->streamClocks();
   if (stream == sync::PeakStream::Rgb) return clocks.video.model.toStream(masterTime);
   if (stream == sync::PeakStream::Mocap) return clocks.imu.model.toStream(masterTime);
   return masterTime;

@@ -1,5 +1,5 @@
 #pragma once
-// Synchronisation in the GUI (issue 6): the Sync dock lists the jump peaks of every stream
+// Synchronisation in the GUI: the Sync dock lists the jump peaks of every stream
 // with their residuals after the fit; Sync > Detect suggestions (Ctrl+J) runs the detector
 // on the job runner (progress, cancel); Accept all (Ctrl+Shift+J) stores them; K marks a
 // peak at the playhead on the timeline's selected lane; Shift+Del deletes the selected peak;

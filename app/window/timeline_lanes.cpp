@@ -36,6 +36,7 @@ QColor segmentColour(const QString& state) {
   if (state == "accepted") return {90, 200, 110};
   if (state == "rejected") return {220, 80, 70};
   if (state == "pending") return {90, 150, 240};  // fitted, not reviewed yet
+  if (state == "failed") return {200, 60, 170};   // the solve failed: cannot be accepted
   return {120, 120, 130};                         // not fitted
 }
 
@@ -88,7 +89,7 @@ ui::TimelineLane trackLane(const LaneInputs& in) {
 
 }  // namespace
 
-ProjectLaneData readProjectLaneData(ProjectStore& store, const StreamClocks& clocks) {
+ProjectLaneData readProjectLaneData(ProjectStore& store, const pipeline::StreamClocks& clocks) {
   ProjectLaneData out;
   for (const auto& e : store.list(annotation_kinds::kSyncPeak)) {
     const auto j = parse(e.value);
@@ -162,7 +163,9 @@ std::vector<ui::TimelineLane> buildTimelineLanes(const LaneInputs& in) {
     auto& seg = add("segments", tr("Segments"), QColor(120, 120, 130));
     for (const auto& s : in.project.segments)
       seg.spans.push_back({lidarTime(in.lidarTimes, s.first), lidarTime(in.lidarTimes, s.last),
-                           segmentColour(s.state), s.label.isEmpty() ? s.id : s.label});
+                           segmentColour(s.state),
+                           (s.label.isEmpty() ? s.id : s.label) +
+                               (s.state == "failed" ? tr(" (failed)") : QString())});
   }
   if (!in.project.reviewItems.empty()) {
     auto& rev = add("review", tr("Review"), QColor(240, 110, 90));

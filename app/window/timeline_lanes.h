@@ -6,8 +6,8 @@
 #include <QString>
 #include <vector>
 
-#include "app/window/stream_clocks.h"
 #include "core/model/detection.h"
+#include "core/pipeline/stream_clocks.h"
 #include "widgets/timeline/timeline_lane.h"
 
 namespace s4d {
@@ -25,7 +25,7 @@ struct PeakMark {
 struct SegmentMark {
   QString id, label;
   int first = 0, last = 0;  // LiDAR frames
-  QString state;            // "" (not fitted), "pending" (fitted), "accepted", "rejected"
+  QString state;            // "" (not fitted), "pending" (fitted), "accepted", "rejected", "failed"
 };
 
 struct ReviewMark {
@@ -40,14 +40,14 @@ struct ProjectLaneData {
   std::vector<ReviewMark> reviewItems;
 };
 // Reads sync.peak, fit.segment + fit.result and review.item; unreadable entries are skipped.
-ProjectLaneData readProjectLaneData(ProjectStore& store, const StreamClocks& clocks);
+ProjectLaneData readProjectLaneData(ProjectStore& store, const pipeline::StreamClocks& clocks);
 
 struct LaneInputs {
   std::vector<double> lidarTimes;
   std::vector<double> videoStreamTimes;  // per video frame, seconds on the video clock
   int imuFrames = 0;
   double imuRate = 100.0;
-  StreamClocks clocks;
+  pipeline::StreamClocks clocks;
   const std::vector<std::vector<Detection>>* boxesByVideoFrame = nullptr;
   int performerTrack = -1;
   int maxTrackRows = 12;  // the longest tracks (and the performer's) get a bar

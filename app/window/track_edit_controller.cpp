@@ -20,6 +20,7 @@
 #include "core/formats/mot_text.h"
 #include "core/overlay/overlay_projection.h"
 #include "core/overlay/overlay_sources.h"
+#include "core/pipeline/sequence_detections.h"
 #include "core/sequence/sequence.h"
 #include "core/track/performer_coverage.h"
 #include "core/track/track_commands.h"
@@ -34,25 +35,6 @@
 
 namespace s4d::app {
 namespace {
-
-// The sequence's detections: COCO (with skeletons) when present, else the MOT file (its IDs
-// are ignored by the tracker). COCO image ids are 0-based frames, as in `--headless track`.
-std::vector<Detection> readSequenceDetections(const SequenceLayout& layout) {
-  std::vector<Detection> dets;
-  if (!layout.detectionsCoco.empty()) {
-    for (const CocoResult& r : readCocoResults(layout.detectionsCoco)) {
-      if (r.imageId < 0 || r.imageId > 100000000)
-        throw FormatError(layout.detectionsCoco.string(),
-                          "image_id " + std::to_string(r.imageId) + " is not a frame number");
-      dets.push_back(r.detection);
-      dets.back().frame = static_cast<int>(r.imageId);
-    }
-    return dets;
-  }
-  if (!layout.detectionsMot.empty()) return readMot(layout.detectionsMot);
-  throw FormatError(layout.root.string(),
-                    "no detections (<seq>_detections_coco.json or <seq>_tracks_mot.txt)");
-}
 
 // The performer's LiDAR points of every LiDAR frame projected into the video frame shown at
 // that time, for the coverage check (a few hundred points per frame: milliseconds).
@@ -262,7 +244,7 @@ void TrackEditController::refresh() {
   for (const track::TrackReviewItem& item : track::reviewTracks(tracks_.boxes)) {
     checks.push_back({item.frame, item.trackId, QString::fromStdString(item.message)});
   }
-  const SequenceExtras* extras = window_->reviewPanes()->extras();
+  const pipeline::SequenceExtras* extras = window_->reviewPanes()->extras();
   if (coverage_.empty() && extras && extras->overlay && !videoFrameOfLidar_.empty())
     coverage_ = projectPerformerPoints(*extras->overlay, videoFrameOfLidar_);
   const auto uncovered = track::uncoveredPerformerFrames(coverage_, tracks_);
@@ -301,7 +283,7 @@ void TrackEditController::refresh() {
 
 void TrackEditController::pushLanes() {
   ProjectSession* project = window_->project();
-  const SequenceExtras* extras = window_->reviewPanes()->extras();
+  const pipeline::SequenceExtras* extras = window_->reviewPanes()->extras();
   if (!project || !extras || tracks_.boxes.empty()) return;
   auto lanesTracks = std::make_shared<overlay::OverlayInputs>();
   lanesTracks->boxesByVideoFrame = track::boxesByFrame(tracks_.boxes);
@@ -380,7 +362,9 @@ bool TrackEditController::importFromDetections() {
   importJob_ = window_->jobs()->submit(
       tr("Tracking the detections"),
       [layout, result](JobContext& job) {
-        *result = track::trackDetections(readSequenceDetections(layout), {}, &job).detections;
+        *result =
+            track::trackDetections(pipeline::readSequenceDetections(layout).detections, {}, &job)
+                .detections;
       },
       [this, result] {
         importJob_ = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// The track editor (issue 7): the Tracks dock (tracks, ranked join suggestions, checks) and
+// The track editor: the Tracks dock (tracks, ranked join suggestions, checks) and
 // the keyboard edits of the project's 2D tracks. Every edit is one command on the project's
 // undo stack (core/track/track_commands.h), so Ctrl+Z undoes it; after any project change
 // the dock, the timeline's track lane and review items, and the video overlay's boxes are

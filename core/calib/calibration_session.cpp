@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
+#include "core/calib/stored_calibration.h"
 #include "core/points/ground_plane.h"
 #include "core/project/annotation_commands.h"
 #include "core/project/annotation_kinds.h"
@@ -17,10 +18,6 @@ namespace {
 
 using nlohmann::json;
 namespace ak = annotation_kinds;
-
-constexpr const char* kExtrinsicsKey = "lidar2cam";
-constexpr const char* kGroundKey = "ground";
-constexpr const char* kImuWorldKey = "R_WI";
 
 std::optional<json> parseObject(const std::string& text) {
   json j = json::parse(text, nullptr, false);

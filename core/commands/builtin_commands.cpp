@@ -24,6 +24,7 @@ void registerBuiltinCommands() {
   registerExportCommand();
   registerSegmentCommand();
   registerFitCommand();
+  registerFitsCommand();
   registerMapCommand();
   registerRegisterCommand();
   registerTrajcheckCommand();

@@ -18,6 +18,7 @@ void registerEvalCommand();
 void registerExportCommand();
 void registerSegmentCommand();
 void registerFitCommand();
+void registerFitsCommand();
 void registerMapCommand();
 void registerRegisterCommand();
 void registerTrajcheckCommand();

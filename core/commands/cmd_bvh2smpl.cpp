@@ -10,10 +10,10 @@
 #include "core/body/body_model.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
-#include "core/commands/capture_steps.h"
 #include "core/commands/command.h"
 #include "core/formats/bvh.h"
 #include "core/mocap/bvh_to_smpl.h"
+#include "core/pipeline/capture_steps.h"
 
 namespace s4d::cli {
 namespace {
@@ -54,12 +54,12 @@ int runBvh2Smpl(CommandContext& ctx) {
     options.model = &*model;
   }
 
-  capture::BvhConvertRequest request;
+  pipeline::BvhConvertRequest request;
   request.bvh = bvhPath;
   request.out = out;
   request.options = options;
   request.overwrite = true;  // refused above unless --force
-  const capture::BvhConvertOutcome converted = capture::convertBvhToFile(request, ctx.job);
+  const pipeline::BvhConvertOutcome converted = pipeline::convertBvhToFile(request, ctx.job);
   const mocap::BvhToSmplResult& r = converted.result;
 
   int mapped = 0;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <ostream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +21,7 @@
 #include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/capture_steps.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/video/video_reader.h"
 
@@ -35,7 +37,8 @@ const char* kUsage =
     "  detector every N frames (default 5), boxes interpolated in between. Writes\n"
     "  <seq>/<seq>_detections_hog_mot.txt (or _coco.json with --format coco; beside VIDEO for\n"
     "  a video) unless --out is given; an existing file is kept unless --force. --scale\n"
-    "  resizes frames before detection (default 1; 0.5 for 1080p, 2 for small videos);\n"
+    "  resizes frames before detection (default: to about 540 px tall, as the studio does;\n"
+    "  0.5 for 1080p, 2 for small videos);\n"
     "  --threshold is the minimum SVM score (default 0.3). Prints counts and frames per\n"
     "  second; with ground_truth/video_truth.npz also recall and precision at IoU 0.5.";
 
@@ -99,44 +102,33 @@ int runDetect(CommandContext& ctx) {
   detect::VideoDetectionOptions run;
   run.stride = int(args.getInt("stride", run.stride));
   if (run.stride < 1) throw UsageError("--stride must be at least 1");
-  detect::HogDetectorOptions hogOptions;
-  hogOptions.imageScale = args.getDouble("scale", hogOptions.imageScale);
-  hogOptions.scoreThreshold = args.getDouble("threshold", hogOptions.scoreThreshold);
-  std::optional<detect::HogPersonDetector> hog;
-  try {
-    hog.emplace(hogOptions);
-  } catch (const InvalidArgument& e) {
-    throw UsageError(e.what());
-  }
+  pipeline::DetectRequest request;
+  request.run = run;
+  // The studio's default: frames resized to about 540 px tall (--scale 0), unless given.
+  request.hog.imageScale = args.getDouble("scale", 0.0);
+  request.hog.scoreThreshold = args.getDouble("threshold", request.hog.scoreThreshold);
+  if (request.hog.imageScale < 0) throw UsageError("--scale must be positive (or 0: automatic)");
+  request.coco = format == "coco";
+  request.overwrite = args.has("force");
+  if (args.has("out")) request.out = args.get("out");
 
   const fs::path input = args.positional()[0];
   std::optional<SequenceLayout> layout;
-  fs::path videoPath, out;
-  const std::string suffix =
-      format == "mot" ? "_detections_hog_mot.txt" : "_detections_hog_coco.json";
   if (fs::is_directory(input)) {
     layout = discoverSequence(input);
-    if (layout->video.empty()) throw FormatError(input.string(), "the sequence has no video");
-    videoPath = layout->video;
-    out = layout->root / (layout->name + suffix);
+    request.sequence = input;
   } else {
-    videoPath = input;
-    out = input.parent_path() / (input.stem().string() + suffix);
+    request.video = input;
   }
-  if (args.has("out")) out = args.get("out");
+  const fs::path out = request.out.empty()
+                           ? (layout ? pipeline::defaultDetectionsPath(input, request.coco)
+                                     : pipeline::defaultVideoDetectionsPath(input, request.coco))
+                           : request.out;
   if (fs::exists(out) && !args.has("force"))
     throw UsageError(out.string() + " exists; pass --force to overwrite it");
-
-  VideoReader video(videoPath);
-  const detect::VideoDetectionResult result = detectPeopleInVideo(video, *hog, run, &ctx.job);
-  if (format == "mot") {
-    writeMot(out, result.detections);
-  } else {
-    std::vector<std::int64_t> imageIds(std::size_t(video.frameCount()));
-    for (std::size_t i = 0; i < imageIds.size(); ++i) imageIds[i] = std::int64_t(i);
-    writeCocoResults(out, cocoResultsFromDetections(result.detections, imageIds));
-  }
-
+  const pipeline::DetectOutcome outcome = pipeline::detectPeopleToFile(request, ctx.job);
+  const detect::VideoDetectionResult& result = outcome.result;
+  const fs::path& videoPath = outcome.video;
   std::optional<detect::DetectionScore> performer, people;
   if (layout && !layout->groundTruthDir.empty() &&
       fs::is_regular_file(layout->groundTruthDir / "video_truth.npz")) {
@@ -146,15 +138,16 @@ int runDetect(CommandContext& ctx) {
   }
 
   const int framesWithPeople = [&] {
-    std::vector<char> seen(std::size_t(video.frameCount()), 0);
-    for (const Detection& d : result.detections) seen[std::size_t(d.frame)] = 1;
-    return int(std::count(seen.begin(), seen.end(), 1));
+    std::set<int> seen;
+    for (const Detection& d : result.detections) seen.insert(d.frame);
+    return int(seen.size());
   }();
   if (args.has("json")) {
     nlohmann::json j = {{"video", videoPath.string()},
-                        {"out", out.string()},
+                        {"out", outcome.out.string()},
                         {"format", format},
-                        {"detector", hog->name()},
+                        {"detector", outcome.detector},
+                        {"image_scale", outcome.imageScale},
                         {"stride", run.stride},
                         {"frames", result.framesCovered},
                         {"keyframes", result.keyframes.size()},
@@ -180,7 +173,7 @@ int runDetect(CommandContext& ctx) {
   if (people)
     ctx.out << "vs all people (performer + passers-by) at IoU 0.5: recall " << people->recall()
             << ", precision " << people->precision() << "\n";
-  ctx.out << "wrote " << out.string() << "\n";
+  ctx.out << "wrote " << outcome.out.string() << "\n";
   return kExitOk;
 }
 

@@ -9,10 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/calib/stored_calibration.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
-#include "core/commands/fit_records.h"
 #include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/fit_options.h"
@@ -21,7 +21,8 @@
 #include "core/fit/segment_camera.h"
 #include "core/fit/sequence_fitter.h"
 #include "core/npz/npz.h"
-#include "core/project/annotation_kinds.h"
+#include "core/pipeline/scene_layer_data.h"
+#include "core/pipeline/fit_records.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 
@@ -32,7 +33,8 @@ namespace fs = std::filesystem;
 const char* kUsage =
     "fit SEQ [--segment START:END] [--k N] [--preset FILE|NAME] [--model NPZ] [--method "
     "joint|icp]\n"
-    "        [--out FILE.npz] [--project FILE] [--threads N] [--refine-camera] [--json]\n"
+    "        [--out FILE.npz] [--project FILE [--accept]] [--threads N] [--refine-camera] "
+    "[--json]\n"
     "  Fits the performer's global translation, orientation and body pose (legs and spine by\n"
     "  default, preset pose_mode) near the IMU's to the human points of <seq>_labels.pkl with the "
     "scene map for foot contact, k LiDAR\n"
@@ -42,7 +44,9 @@ const char* kUsage =
     "  fast, accurate). --out writes poses (n,72), "
     "trans (n,3), frames (n,) as npz. --project stores\n"
     "  fit.segment, fit.result (state pending, input fingerprint) and fit.motion per segment\n"
-    "  (as one undoable command each); the project's human.points edits (removed and added\n"
+    "  (as one undoable command each); --accept then accepts each segment of this run that\n"
+    "  converged (a failed segment, listed with its reason, never is); the project's human.points "
+    "edits (removed and added\n"
     "  points, invalid frames) apply to the fit's points. --refine-camera refines the camera\n"
     "  extrinsic per video frame of each segment (RGB_frames keypoints and box against the\n"
     "  fitted body, from cam_pose re-based on the project's lidar2cam) and reports the keypoint "
@@ -70,44 +74,12 @@ Range parseSegment(const std::string& text, int frames) {
   return r;
 }
 
-SmplMotion readTruth(const fs::path& file) {
-  const NpzReader npz(file);
-  const NpyArray poses = npz.read("poses"), trans = npz.read("trans");
-  poses.expectShape({-1, 72});
-  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
-  poses.expectFinite();
-  trans.expectFinite();
-  const auto p = poses.toDoubles(), t = trans.toDoubles();
-  SmplMotion m;
-  m.poses.resize(poses.dim(0));
-  m.trans.resize(poses.dim(0));
-  for (std::size_t i = 0; i < m.poses.size(); ++i) {
-    for (int k = 0; k < 72; ++k) m.poses[i][k] = p[72 * i + k];
-    m.trans[i] = Eigen::Vector3d(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
-  }
-  return m;
-}
-
 SmplMotion slice(const SmplMotion& m, int first, int last) {
   SmplMotion s;
   s.betas = m.betas;
   s.poses.assign(m.poses.begin() + first, m.poses.begin() + last + 1);
   s.trans.assign(m.trans.begin() + first, m.trans.begin() + last + 1);
   return s;
-}
-
-nlohmann::json lossJson(const fit::LossTerms& l) {
-  return {{"mesh_to_points", l.meshToPoints},
-          {"contact", l.contact},
-          {"foot_slide", l.footSlide},
-          {"prior", l.prior},
-          {"prior_velocity", l.priorVelocity},
-          {"smooth_trans", l.smoothTrans},
-          {"smooth_orient", l.smoothOrient},
-          {"smooth_joints", l.smoothJoints},
-          {"boundary", l.boundary},
-          {"pose_prior", l.posePrior},
-          {"total", l.total()}};
 }
 
 void writeMotionNpz(const fs::path& file, const std::vector<SmplPose>& poses,
@@ -132,8 +104,10 @@ int run(CommandContext& ctx) {
   ArgParser args;
   args.option("segment").option("k").option("preset").option("model").option("method");
   args.option("out").option("project").option("threads").flag("json").flag("refine-camera");
+  args.flag("accept");
   args.parse(ctx.args, 1, 1);
   const fs::path seq = args.positional()[0];
+  if (args.has("accept") && !args.has("project")) throw UsageError("--accept needs --project");
   fit::FitOptions options;
   if (args.has("preset")) options = fit::resolveFitPreset(args.get("preset"));
   options.segmentFrames = static_cast<int>(args.getInt("k", options.segmentFrames));
@@ -156,7 +130,7 @@ int run(CommandContext& ctx) {
   fit::PointEditStats edits;
   if (args.has("project")) {
     store.emplace(args.get("project"));
-    edits = fit::applyHumanPointEdits(input, fit::readHumanPointEdits(*store),
+    edits = fit::applyHumanPointEdits(input, pipeline::readHumanPointEdits(*store),
                                       fit::sequenceLidarFrameLoader(seq), store->file().string());
   }
   const Range range = parseSegment(args.get("segment"), static_cast<int>(input.frames.size()));
@@ -186,19 +160,8 @@ int run(CommandContext& ctx) {
     fit::VideoFitInput video = fit::loadVideoFitInput(seq);
     // Start from the project's calibration when it has one (calib.extrinsics lidar2cam).
     if (store)
-      if (const auto text = store->get(annotation_kinds::kExtrinsics, "lidar2cam")) {
-        const auto j = nlohmann::json::parse(*text, nullptr, false);
-        if (!j.is_object() || !j.contains("matrix") || !j["matrix"].is_array() ||
-            j["matrix"].size() != 16)
-          throw FormatError(store->file().string(), "calib.extrinsics lidar2cam has no 4x4 matrix");
-        Eigen::Matrix4d m;
-        for (int k = 0; k < 16; ++k) {
-          if (!j["matrix"][k].is_number())
-            throw FormatError(store->file().string(), "calib.extrinsics lidar2cam: not a number");
-          m(k / 4, k % 4) = j["matrix"][k].get<double>();
-        }
-        fit::rebaseVideoCalibration(video, m);
-      }
+      if (const auto e = calib::readStoredExtrinsics(*store))
+        fit::rebaseVideoCalibration(video, e->lidarToCamera);
     for (const auto& s : segments)
       cameras.push_back(fit::refineSegmentCamera(video, input, poses, trans, range.first, s.first,
                                                  s.last, {}, ctx.job));
@@ -211,10 +174,13 @@ int run(CommandContext& ctx) {
     const auto& s = segments[i];
     report["segments"].push_back({{"first", s.first},
                                   {"last", s.last},
+                                  {"state", s.failed() ? "failed" : "converged"},
+                                  {"termination", s.termination},
                                   {"seconds", s.seconds},
                                   {"iterations", s.iterations},
-                                  {"initial", lossJson(s.initial)},
-                                  {"final", lossJson(s.final)}});
+                                  {"initial", pipeline::lossTermsJson(s.initial)},
+                                  {"final", pipeline::lossTermsJson(s.final)}});
+    if (s.failed()) report["segments"].back()["failure"] = s.failure;
     if (i < cameras.size())
       report["segments"].back()["camera"] = {
           {"video_frames", cameras[i].videoFrames.size()},
@@ -224,10 +190,12 @@ int run(CommandContext& ctx) {
           {"keypoint_rms_px_after", cameras[i].keypointRmsAfter}};
   }
   const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
+  std::optional<SmplMotion> fullTruth;
   if (fs::exists(truthFile)) {
-    SmplMotion truth = readTruth(truthFile);
+    SmplMotion truth = pipeline::readGroundTruthMotion(truthFile);
     if (truth.size() != input.frames.size())
       throw FormatError(truthFile.string(), "frame count differs from the labels");
+    fullTruth = truth;
     truth = slice(truth, range.first, range.last);
     truth.betas = input.betas;
     SmplMotion imu, fitted;
@@ -250,11 +218,11 @@ int run(CommandContext& ctx) {
   }
   if (args.has("project")) {
     UndoStack undo(*store);
-    const std::string fingerprint = fit::fitInputFingerprint(seq, &*store);
+    const std::string fingerprint = pipeline::fitInputFingerprint(seq, &*store);
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const auto& s = segments[i];
-      fit::FitRecord record =
-          fit::makeFitRecord(s, poses, trans, range.first, input, method, fingerprint);
+      pipeline::FitRecord record =
+          pipeline::makeFitRecord(s, poses, trans, range.first, input, method, fingerprint);
       if (i < cameras.size()) {
         record.cameraFrames = cameras[i].videoFrames;
         for (const auto& c : cameras[i].frames)
@@ -262,15 +230,28 @@ int run(CommandContext& ctx) {
         record.cameraRmsBefore = cameras[i].keypointRmsBefore;
         record.cameraRmsAfter = cameras[i].keypointRmsAfter;
       }
-      undo.push(fit::storeFitRecordCommand(record));
+      if (fullTruth) pipeline::addTruthErrors(record, input, *fullTruth);
+      undo.push(pipeline::storeFitRecordCommand(record));
+      // --accept takes the segments of this run that converged (one more undo step each).
+      if (args.has("accept") && !s.failed()) {
+        undo.push(pipeline::setFitStateCommand(*store, record.key, "accepted"));
+        report["segments"][i]["accepted"] = true;
+      }
+      report["segments"][i]["key"] = record.key;
     }
-    report["project"] = args.get("project");
+    report["project"] = store->file().string();
     report["point_edits"] = {{"frames", edits.framesEdited},
                              {"invalid_frames", edits.framesInvalid},
                              {"points_removed", edits.pointsRemoved},
                              {"points_added", edits.pointsAdded}};
   }
 
+  int failedSegments = 0;
+  for (const auto& s : segments) failedSegments += s.failed() ? 1 : 0;
+  report["failed_segments"] = failedSegments;
+  if (failedSegments > 0)
+    ctx.err << "warning: " << failedSegments << " of " << segments.size()
+            << " segment(s) failed; they keep the IMU motion and cannot be accepted\n";
   if (args.has("json")) {
     ctx.out << report.dump(2) << "\n";
     return kExitOk;
@@ -278,9 +259,11 @@ int run(CommandContext& ctx) {
   ctx.out << seq.string() << ": " << method << " fit of frames " << range.first << ".."
           << range.last << " in " << seconds << " s\n";
   for (const auto& s : report["segments"])
-    ctx.out << "  segment " << s["first"] << ".." << s["last"] << ": " << s["seconds"] << " s, "
-            << s["iterations"] << " iterations, loss " << s["initial"]["total"] << " -> "
-            << s["final"]["total"]
+    ctx.out << "  segment " << s["first"] << ".." << s["last"] << ": "
+            << (s.contains("failure") ? "FAILED (" + s["failure"].get<std::string>() + "), " : "")
+            << s["seconds"] << " s, " << s["iterations"] << " iterations, loss "
+            << s["initial"]["total"] << " -> " << s["final"]["total"]
+            << (s.value("accepted", false) ? ", accepted" : "")
             << (s.contains("camera")
                     ? ", camera keypoints " + s["camera"]["keypoint_rms_px_before"].dump() +
                           " -> " + s["camera"]["keypoint_rms_px_after"].dump() + " px"

@@ -8,8 +8,8 @@
 
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
-#include "core/commands/capture_labels.h"
 #include "core/commands/command.h"
+#include "core/pipeline/capture_labels.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 
@@ -37,14 +37,14 @@ int runMakeLabels(CommandContext& ctx) {
   args.option("project").option("out").option("model");
   args.flag("resegment").flag("force").flag("json");
   args.parse(ctx.args, 1, 1);
-  capture::CaptureLabelsRequest request;
+  pipeline::CaptureLabelsRequest request;
   request.sequence = args.positional()[0];
   if (args.has("out")) request.out = args.get("out");
   if (args.has("model")) request.modelNpz = args.get("model");
   request.resegment = args.has("resegment");
   request.overwrite = args.has("force");
   const fs::path out =
-      request.out.empty() ? capture::defaultLabelsPath(request.sequence) : request.out;
+      request.out.empty() ? pipeline::defaultLabelsPath(request.sequence) : request.out;
   if (!request.overwrite && fs::exists(out))
     throw UsageError(out.string() + " exists; pass --force to overwrite it");
   const fs::path projectFile = args.has("project")
@@ -57,9 +57,9 @@ int runMakeLabels(CommandContext& ctx) {
     ProjectOpenOptions open;
     open.createIfMissing = false;
     ProjectStore store(projectFile, open);
-    capture::readProjectInputs(store, request);
+    pipeline::readProjectInputs(store, request);
   }
-  const capture::CaptureLabelsOutcome o = capture::writeCaptureLabels(request, ctx.job);
+  const pipeline::CaptureLabelsOutcome o = pipeline::writeCaptureLabels(request, ctx.job);
   if (args.has("json")) {
     nlohmann::json j = {{"out", o.out.string()},
                         {"project", withProject ? projectFile.string() : std::string()},

@@ -8,10 +8,10 @@
 
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
-#include "core/commands/capture_steps.h"
 #include "core/commands/command.h"
 #include "core/mapping/scene_map.h"
 #include "core/mapping/scene_mesh.h"
+#include "core/pipeline/capture_steps.h"
 #include "core/project/project_store.h"
 
 namespace s4d::cli {
@@ -57,16 +57,16 @@ int runMap(CommandContext& ctx) {
     throw UsageError(e.what());
   }
   const bool withMesh = args.has("mesh");
-  const fs::path out = args.has("out") ? fs::path(args.get("out")) : capture::defaultMapPath(seq);
+  const fs::path out = args.has("out") ? fs::path(args.get("out")) : pipeline::defaultMapPath(seq);
   const fs::path meshOut =
-      args.has("mesh-out") ? fs::path(args.get("mesh-out")) : capture::defaultMeshPath(seq);
+      args.has("mesh-out") ? fs::path(args.get("mesh-out")) : pipeline::defaultMeshPath(seq);
   if (!args.has("force")) {
     if (fs::exists(out)) throw UsageError(out.string() + " exists; pass --force to overwrite it");
     if (withMesh && fs::exists(meshOut))
       throw UsageError(meshOut.string() + " exists; pass --force to overwrite it");
   }
 
-  capture::MapBuildRequest request;
+  pipeline::MapBuildRequest request;
   request.sequence = seq;
   request.map = options;
   request.mesh = withMesh;
@@ -83,7 +83,7 @@ int runMap(CommandContext& ctx) {
     ProjectStore store(projectFile, open);
     request.refined = mapping::readRefinedPoses(store);
   }
-  const capture::MapBuildOutcome map = capture::buildSceneMapFiles(request, ctx.job);
+  const pipeline::MapBuildOutcome map = pipeline::buildSceneMapFiles(request, ctx.job);
   const double seconds = map.seconds;
   const auto& s = map.stats;
   const auto& meshStats = map.meshStats;

@@ -11,6 +11,7 @@
 #include "core/commands/track_truth.h"
 #include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
+#include "core/pipeline/sequence_detections.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/track/join_hints.h"
 #include "core/track/track_review.h"
@@ -27,31 +28,6 @@ const char* kUsage =
     "  are taken as 0-based frames. Prints tracks, join hints and review items; with\n"
     "  ground_truth/tracks.json also MOTA/IDF1 against the true identities. --out writes the\n"
     "  tracks as MOTChallenge text (untracked boxes left out). --fps is for the jump check.";
-
-std::vector<Detection> loadDetections(const SequenceLayout& layout, const std::string& source,
-                                      std::string& used) {
-  const bool wantCoco = source.empty() || source == "coco";
-  if (wantCoco && !layout.detectionsCoco.empty()) {
-    used = layout.detectionsCoco.string();
-    std::vector<Detection> dets;
-    for (const CocoResult& r : readCocoResults(layout.detectionsCoco)) {
-      if (r.imageId < 0 || r.imageId > 100000000) {
-        throw FormatError(used, "image_id " + std::to_string(r.imageId) + " is not a frame number");
-      }
-      dets.push_back(r.detection);
-      dets.back().frame = int(r.imageId);
-    }
-    return dets;
-  }
-  if (source == "coco") throw FormatError(layout.root.string(), "no COCO detections file");
-  if (layout.detectionsMot.empty()) {
-    throw FormatError(layout.root.string(),
-                      "no detections (<seq>_detections_coco.json or "
-                      "<seq>_tracks_mot.txt)");
-  }
-  used = layout.detectionsMot.string();
-  return readMot(layout.detectionsMot);
-}
 
 nlohmann::json metricsJson(const eval::MotMetrics& m) {
   return {{"mota", m.mota},
@@ -90,8 +66,12 @@ int runTrack(CommandContext& ctx) {
   }
 
   const SequenceLayout layout = discoverSequence(args.positional()[0]);
-  std::string used;
-  const std::vector<Detection> dets = loadDetections(layout, source, used);
+  const pipeline::SequenceDetections read =
+      pipeline::readSequenceDetections(layout, source == "coco"  ? pipeline::DetectionSource::Coco
+                                               : source == "mot" ? pipeline::DetectionSource::Mot
+                                                                 : pipeline::DetectionSource::Any);
+  const std::string& used = read.file;
+  const std::vector<Detection>& dets = read.detections;
   const auto start = std::chrono::steady_clock::now();
   track::TrackerResult result = track::trackDetections(dets, options, &ctx.job);
   const double seconds =

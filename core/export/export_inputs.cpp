@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
+#include "core/calib/stored_calibration.h"
 #include "core/formats/mot_text.h"
+#include "core/pipeline/video_overlay.h"
 #include "core/project/annotation_kinds.h"
 
 namespace s4d {
@@ -32,7 +34,7 @@ void readCalibration(ExportInputs& in) {
     in.camera = in.labels.rgbInfo->camera;
     in.lidarToCamera = in.labels.rgbInfo->lidarToCamera;
   }
-  if (in.project) applyProjectCalibration(*in.project, in.camera, in.lidarToCamera);
+  if (in.project) calib::applyStoredCalibration(*in.project, in.camera, in.lidarToCamera);
 }
 
 void readTracks(ExportInputs& in) {
@@ -107,36 +109,6 @@ std::size_t nearestSorted(std::size_t n, double t, TimeAt timeAt) {
 
 }  // namespace
 
-void applyProjectCalibration(ProjectStore& project, std::optional<CameraIntrinsics>& camera,
-                             Eigen::Matrix4d& lidarToCamera) {
-  const std::string file = project.file().string();
-  if (const auto k = project.get(annotation_kinds::kIntrinsics, "camera")) {
-    const auto j = parseStored(*k, file, "calib.intrinsics");
-    CameraIntrinsics c = camera.value_or(CameraIntrinsics{});
-    c.fx = number(j, "fx", file, "calib.intrinsics");
-    c.fy = number(j, "fy", file, "calib.intrinsics");
-    c.cx = number(j, "cx", file, "calib.intrinsics");
-    c.cy = number(j, "cy", file, "calib.intrinsics");
-    if (j.contains("width")) c.width = int(number(j, "width", file, "calib.intrinsics"));
-    if (j.contains("height")) c.height = int(number(j, "height", file, "calib.intrinsics"));
-    if (j.contains("dist")) {
-      const auto& d = j["dist"];
-      if (!d.is_array() || d.size() != 5) {
-        throw FormatError(file, "calib.intrinsics: dist must hold 5 numbers");
-      }
-      for (int i = 0; i < 5; ++i) c.dist[i] = d[i].get<double>();
-    }
-    camera = c;
-  }
-  if (const auto e = project.get(annotation_kinds::kExtrinsics, "lidar2cam")) {
-    const auto j = parseStored(*e, file, "calib.extrinsics");
-    if (!j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 16) {
-      throw FormatError(file, "calib.extrinsics: matrix must hold 16 numbers");
-    }
-    for (int i = 0; i < 16; ++i) lidarToCamera(i / 4, i % 4) = j["matrix"][i].get<double>();
-  }
-}
-
 ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
                               const ExportInputOptions& options) {
   ExportInputs in;
@@ -153,10 +125,12 @@ ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
     ProjectOpenOptions po;
     po.createIfMissing = false;
     in.project = std::make_unique<ProjectStore>(projectFile, po);
+    in.projectOrigin = std::filesystem::absolute(projectFile);
   } else if (!options.projectFile.empty()) {
     throw FormatError(projectFile.string(), "no such project file");
   }
-  in.motion = currentMotion(in.labels, in.project.get());
+  in.motion = pipeline::currentMotion(in.labels, in.project.get());
+  in.clocks = pipeline::sequenceStreamClocks(*in.sequence, in.project.get());
   readCalibration(in);
   readTracks(in);
   return in;
@@ -185,25 +159,6 @@ std::optional<Eigen::Matrix4d> cameraPoseAt(const ExportInputs& in, double lidar
   worldToLidar.topLeftCorner<3, 3>() = r;
   worldToLidar.topRightCorner<3, 1>() = -r * xyz;
   return Eigen::Matrix4d(in.lidarToCamera * worldToLidar);
-}
-
-int labelFrameAt(const ExportInputs& in, double lidarTime) {
-  const auto& traj = in.labels.firstPerson.lidarTraj;
-  const std::size_t n = in.motion.motion.size();
-  if (n == 0) return -1;
-  if (traj.size() == n) {
-    return static_cast<int>(nearestSorted(n, lidarTime, [&](std::size_t i) { return traj[i][8]; }));
-  }
-  const auto& times = in.sequence->lidarTimes();
-  int best = -1;
-  double bestGap = 0;
-  for (std::size_t i = 0; i < n && i < in.labels.frameNum.size(); ++i) {
-    const auto f = in.labels.frameNum[i];
-    if (f < 0 || std::size_t(f) >= times.size()) continue;
-    const double gap = std::abs(times[f] - lidarTime);
-    if (best < 0 || gap < bestGap) best = int(i), bestGap = gap;
-  }
-  return best;
 }
 
 }  // namespace s4d

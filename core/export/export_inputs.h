@@ -12,10 +12,11 @@
 
 #include <Eigen/Core>
 
-#include "core/export/current_motion.h"
 #include "core/labels/labels.h"
 #include "core/model/camera.h"
 #include "core/model/detection.h"
+#include "core/pipeline/current_motion.h"
+#include "core/pipeline/stream_clocks.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence.h"
 
@@ -25,7 +26,11 @@ struct ExportInputs {
   std::shared_ptr<Sequence> sequence;
   labels::Labels labels;
   std::unique_ptr<ProjectStore> project;  // null when the sequence has no project file
-  CurrentMotion motion;
+  std::filesystem::path projectOrigin;    // the project as the user named it (report.json)
+  pipeline::CurrentMotion motion;
+  // Each stream's clock onto master time (the LiDAR clock): the project's sync, else the
+  // dataset_params.json rule (core/pipeline/stream_clocks.h), as the studio's.
+  pipeline::StreamClocks clocks;
   // Calibration: the project's calib.intrinsics / calib.extrinsics where set, else the
   // labels' RGB_info. nullopt when neither has a camera.
   std::optional<CameraIntrinsics> camera;
@@ -46,17 +51,9 @@ struct ExportInputOptions {
 ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
                               const ExportInputOptions& options = {});
 
-// The project's calib.intrinsics (key "camera") and calib.extrinsics (key "lidar2cam") laid
-// over `camera` / `lidarToCamera`; what the project lacks stays as it is. Throws FormatError
-// naming the project file for a malformed entry. The GUI's overlays use it too.
-void applyProjectCalibration(ProjectStore& project, std::optional<CameraIntrinsics>& camera,
-                             Eigen::Matrix4d& lidarToCamera);
-
 // world -> camera of the LiDAR pose nearest in time to `lidarTime` (FORMATS.md: cam_pose =
 // lidar2cam * world2lidar). Uses the labels' first_person lidar_traj, else the sequence's
 // trajectory; nullopt when neither has poses.
 std::optional<Eigen::Matrix4d> cameraPoseAt(const ExportInputs& in, double lidarTime);
-// Index into the label frames (frame_num order) nearest in LiDAR time; -1 when none.
-int labelFrameAt(const ExportInputs& in, double lidarTime);
 
 }  // namespace s4d

@@ -77,7 +77,8 @@ ExportResult exportSequence(const std::filesystem::path& sequenceDir,
   prepareOutDir(outDir, options.force);
   ExportInputOptions io;
   io.projectFile = options.projectFile;
-  const ExportInputs in = loadExportInputs(sequenceDir, io);
+  ExportInputs in = loadExportInputs(sequenceDir, io);
+  if (in.project && !options.projectOrigin.empty()) in.projectOrigin = options.projectOrigin;
   const BodyModel model =
       options.modelNpz.empty() ? makeProceduralBodyModel() : BodyModel::load(options.modelNpz);
   const std::string name = in.sequence->name();

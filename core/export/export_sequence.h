@@ -26,6 +26,9 @@ struct ExportOptions {
   bool force = false;                 // write into a non-empty folder (same names replaced)
   std::filesystem::path modelNpz;     // SMPL-layout body model; empty = the procedural body
   std::filesystem::path projectFile;  // empty = <seq>/<seq>.s4dproj when it exists
+  // The project report.json names when `projectFile` is a snapshot of it (the studio exports
+  // from a copy of the open project); empty = the file read.
+  std::filesystem::path projectOrigin;
   // Report reference: "auto" (ground_truth when the sequence has one), "none", or a spec of
   // readReferenceMotion() (ground_truth, FILE.npz, FILE.pkl).
   std::string reference = "auto";

@@ -61,7 +61,7 @@ nlohmann::json summaryJson(const ReportInputs& r) {
   j["fitted_frames"] = in.motion.fittedFrames();
   j["tracks_source"] = in.tracksSource;
   j["tracked_boxes"] = in.tracks.size();
-  j["project"] = in.project ? in.project->file().string() : std::string();
+  j["project"] = in.project ? in.projectOrigin.string() : std::string();
   if (in.performerTrack) j["performer_track"] = *in.performerTrack;
   j["files"] = nlohmann::json::array();
   for (const auto& f : r.files) j["files"].push_back(f.filename().string());

@@ -1,5 +1,8 @@
 #include "core/labels/labels.h"
 
+#include <cmath>
+#include <cstdlib>
+
 #include "core/base/file_util.h"
 #include "core/pickle/pickle.h"
 
@@ -363,6 +366,17 @@ Labels readLabels(const std::filesystem::path& path) {
 
 void writeLabels(const std::filesystem::path& path, const Labels& labels) {
   py::writePickle(path, labelsToValue(labels));
+}
+
+std::optional<int> videoFrameOfBasename(const std::string& basename, double fps) {
+  if (!(fps > 0)) return std::nullopt;
+  const char* begin = basename.c_str();
+  char* end = nullptr;
+  const double t = std::strtod(begin, &end);
+  if (end == begin || !std::isfinite(t) || t < 0) return std::nullopt;
+  const double frame = std::round(t * fps);
+  if (frame > 1e9) return std::nullopt;
+  return static_cast<int>(frame);
 }
 
 }  // namespace s4d::labels

@@ -48,8 +48,8 @@ struct RgbInfo {
   bool lidarToCameraNested = false;  // the file held it as 1x4x4
 };
 
-struct RgbFrames {                        // one entry per video frame (total_frames)
-  std::vector<std::string> fileBasename;  // "%.6f.jpg"
+struct RgbFrames {  // one entry per label (LiDAR) frame: the video frame nearest it
+  std::vector<std::string> fileBasename;  // "%.6f.jpg" of the video frame's time (i / fps)
   std::vector<double> lidarTstamps;
   std::vector<std::optional<Box2d>> bbox;  // [] -> nullopt
   std::vector<std::optional<CocoSkeleton>> skel2d;
@@ -71,6 +71,10 @@ struct Labels {
   // arrays not listed are written as float64.
   std::map<std::string, py::DType> arrayDTypes;
 };
+
+// The video frame an RGB_frames file_basename ("%.6f.jpg" of i / fps) names: round(t * fps);
+// nullopt for a name that is not a finite, non-negative time.
+std::optional<int> videoFrameOfBasename(const std::string& basename, double fps);
 
 Labels readLabels(const std::filesystem::path& path);
 // Throws InvalidArgument when a per-frame field's length disagrees with the others.

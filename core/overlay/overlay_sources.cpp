@@ -107,19 +107,36 @@ int findPerformerTrack(const std::vector<std::vector<Detection>>& boxesByFrame,
   return byReference >= 0 ? byReference : best(presence);
 }
 
+std::vector<std::optional<Box2d>> performerBoxesByVideoFrame(const labels::Labels& lab) {
+  std::vector<std::optional<Box2d>> out;
+  if (!lab.rgbFrames || !lab.rgbInfo || !(lab.rgbInfo->camera.fps > 0)) return out;
+  const auto& rf = *lab.rgbFrames;
+  for (std::size_t i = 0; i < rf.bbox.size() && i < rf.fileBasename.size(); ++i) {
+    if (!rf.bbox[i]) continue;
+    const auto frame = labels::videoFrameOfBasename(rf.fileBasename[i], lab.rgbInfo->camera.fps);
+    if (!frame) continue;
+    if (static_cast<std::size_t>(*frame) >= out.size()) out.resize(std::size_t(*frame) + 1);
+    out[std::size_t(*frame)] = rf.bbox[i];
+  }
+  return out;
+}
+
 OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& trajectory,
-                                std::size_t lidarFrames) {
+                                std::size_t lidarFrames, const labels::Labels* labels) {
   OverlayInputs in;
   in.lidarTrajectory = trajectory;
   readDetections(files, in);
   std::vector<std::optional<Box2d>> performerBoxes;
-  if (isFile(files.labels)) {
-    const labels::Labels lab = labels::readLabels(files.labels);
+  std::optional<labels::Labels> read;
+  if (!labels && isFile(files.labels)) labels = &read.emplace(labels::readLabels(files.labels));
+  if (labels) {
+    const labels::Labels& lab = *labels;
     if (lab.rgbInfo) {
       in.camera = lab.rgbInfo->camera;
       in.lidarToCamera = lab.rgbInfo->lidarToCamera;
     }
-    if (lab.rgbFrames) performerBoxes = lab.rgbFrames->bbox;
+    // RGB_frames has one entry per label (LiDAR) frame, naming its video frame.
+    performerBoxes = performerBoxesByVideoFrame(lab);
     readPerformer(lab, in, lidarFrames);
   } else {
     in.notes.push_back("no labels: no human points or SMPL mesh");

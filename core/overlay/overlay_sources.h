@@ -20,6 +20,10 @@
 #include "core/model/smpl_params.h"
 #include "core/overlay/overlay_primitives.h"
 
+namespace s4d::labels {
+struct Labels;
+}
+
 namespace s4d::overlay {
 
 struct OverlayFiles {
@@ -51,11 +55,14 @@ struct OverlayInputs {
 
 // Reads what exists; a missing file leaves its part empty with a note. A file that exists
 // but is broken throws FormatError naming it. `lidarFrameCount` sizes the per-frame tables.
+// `labels`, when given, is the already read files.labels (it is not read again).
 OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& lidarTrajectory,
-                                std::size_t lidarFrameCount);
+                                std::size_t lidarFrameCount,
+                                const labels::Labels* labels = nullptr);
 
-// The track whose boxes overlap the reference boxes (one per video frame, the labels'
-// performer boxes) most often with IoU >= 0.5; else the track present in most frames.
+// The track whose boxes overlap the reference boxes (one per video frame: the labels'
+// performer boxes placed on the video frame their RGB_frames file_basename names) most often with
+// IoU >= 0.5; else the track present in most frames.
 int findPerformerTrack(const std::vector<std::vector<Detection>>& boxesByFrame,
                        const std::vector<std::optional<Box2d>>& referenceBoxes);
 

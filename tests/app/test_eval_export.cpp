@@ -13,6 +13,7 @@
 
 #include "../core/commands/command_runner.h"
 #include "app/project/project_session.h"
+#include "core/base/file_util.h"
 #include "app/window/action_registry.h"
 #include "app/window/evaluation_controller.h"
 #include "app/window/export_controller.h"
@@ -188,7 +189,7 @@ class EvalExportTest : public QObject {
     auto* layers = w_->sequenceView()->sceneLayers();
     QTRY_VERIFY_WITH_TIMEOUT(layers->hasAcceptedFit(), 10000);
     QCOMPARE(layers->fittedBody()->name(), QString("fitted (accepted)"));
-    const app::SceneLayerData* data = layers->data();
+    const pipeline::SceneLayerData* data = layers->data();
     // A LiDAR frame inside the segment: the fitted body is the IMU body moved by the shift.
     int frame = -1;
     for (int f = 0; f < static_cast<int>(data->imu.row.size()); ++f)
@@ -306,6 +307,11 @@ class EvalExportTest : public QObject {
     QVERIFY(((*exported.secondPerson.optTrans)[kFitFirst] -
              original.secondPerson.motion.trans[kFitFirst] - kFitShift)
                 .norm() < 1e-9);
+    // The report names the studio's project, not the snapshot the worker read.
+    const auto report = nlohmann::json::parse(
+        readFileText(dir_->path() / "export" / (name + "_report.json")));
+    QCOMPARE(std::filesystem::weakly_canonical(report["project"].get<std::string>()),
+             std::filesystem::weakly_canonical(project_));
     // Not empty any more: refused unless the user agrees.
     const auto before =
         std::filesystem::last_write_time(dir_->path() / "export" / (name + "_tracks.txt"));

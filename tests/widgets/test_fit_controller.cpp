@@ -17,6 +17,7 @@
 #include "app/window/scene_layers_controller.h"
 #include "app/window/sequence_view_controller.h"
 #include "core/fit/fit_presets.h"
+#include "core/pipeline/fit_records.h"
 #include "core/project/annotation_commands.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
@@ -26,6 +27,7 @@
 #include "widgets/panels/fit_panel.h"
 #include "widgets/panels/plot_panel.h"
 #include "widgets/timeline/playback_controller.h"
+#include "widgets/timeline/timeline_widget.h"
 
 using namespace s4d;
 
@@ -141,6 +143,39 @@ class FitControllerTest : public QObject {
     QCOMPARE(s[0].frameDataRms.size(), std::size_t(20));
     for (int i = 0; i < 20; ++i)
       QCOMPARE(std::isfinite(s[0].frameDataRms[i]), i + 10 < 12 || i + 10 > 15);
+  }
+
+  void failedFitIsShownAsFailedAndCannotBeAccepted() {
+    openFresh("failed.s4dproj");
+    // A fit whose solve failed, as the fit worker stores it.
+    pipeline::FitRecord r;
+    r.first = 30;
+    r.last = 49;
+    r.key = pipeline::fitRecordKey("joint", 30, 49);
+    r.state = "failed";
+    r.failure = "round 1: Residual and Jacobian evaluation failed.";
+    r.poses.assign(20, SmplPose{});
+    r.trans.assign(20, Eigen::Vector3d::Zero());
+    w_->project()->push(pipeline::storeFitRecordCommand(r));
+    QTRY_COMPARE(fit_->panel()->rowCount(), 1);
+    QCOMPARE(fit_->panel()->row(0).state, QString("failed"));
+    QVERIFY(fit_->panel()->row(0).metrics.contains("Jacobian"));
+    fit_->panel()->selectKey(QString::fromStdString(r.key));
+    QVERIFY(!fit_->panel()->canAccept());
+    QVERIFY(!fit_->accept(QString::fromStdString(r.key)));
+    QVERIFY(fit_->panel()->status().contains("cannot be accepted"));
+    QCOMPARE(fit_->summaries()[0].state, std::string("failed"));
+    // The segments lane marks it failed.
+    const auto markedFailed = [this] {
+      for (const auto& l : w_->timeline()->lanes())
+        if (l.id == "segments")
+          for (const auto& s : l.spans)
+            if (s.label.contains("failed")) return true;
+      return false;
+    };
+    QTRY_VERIFY(markedFailed());
+    QVERIFY(w_->project()->undo());
+    QTRY_COMPARE(fit_->panel()->rowCount(), 0);
   }
 
   void presetsArePickedAndRemembered() {

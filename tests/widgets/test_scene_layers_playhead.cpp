@@ -14,11 +14,11 @@
 #include <QSignalSpy>
 #include <QTest>
 
-#include "app/window/scene_layer_data.h"
 #include "app/window/scene_layers_controller.h"
 #include "core/base/error.h"
 #include "core/mapping/scene_mesh.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/scene_layer_data.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/project/project_paths.h"
 #include "core/sequence/sequence.h"
@@ -136,19 +136,19 @@ class SceneLayersPlayheadTest : public QObject {
 
   void sceneMeshCalibrationAndTrajectoryLabels() {
     auto seq = s4d::Sequence::open(seqDir_);
-    QVERIFY(s4d::app::sceneMeshFile(seq->layout()).empty());
+    QVERIFY(s4d::pipeline::sceneMeshFile(seq->layout()).empty());
     const auto meshPath = seqDir_ / "lidar_data" / (seq->layout().name + "_mesh.ply");
     s4d::TriangleMesh mesh;
     mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}};
     mesh.faces = {{0, 1, 2}, {0, 2, 3}, {0, 1, 4}};
     s4d::mapping::writeMeshPly(meshPath, mesh);
-    QCOMPARE(s4d::app::sceneMeshFile(seq->layout()), meshPath);
+    QCOMPARE(s4d::pipeline::sceneMeshFile(seq->layout()), meshPath);
     QWidget host;
     auto* vp = new s4d::ui::ViewportWidget(s4d::ui::ViewportWidget::Backend::Placeholder, &host);
     auto* panel = new s4d::ui::LayerPanel(&host);
     s4d::ui::PointCloudLayer lidar(vp->renderer(), "LiDAR frame");
     s4d::ui::TrajectoryLayer sensor(vp->renderer(), QColor(250, 200, 60));
-    s4d::app::SceneLayerDataOptions options;
+    s4d::pipeline::SceneLayerDataOptions options;
     options.loadSceneMap = false;  // the map is the other test's
     s4d::app::SceneLayersController c(vp, panel, &lidar, &sensor, nullptr, options);
     QVERIFY(!panel->checkBox(SceneLayerIds::sceneMesh)->isEnabled());  // until loaded
@@ -241,19 +241,20 @@ class SceneLayersPlayheadTest : public QObject {
     QVERIFY2(r.exitCode == 0, r.output.c_str());
     for (const char* name : {"nan.npz", "shape.npz", "missing.npz"}) {
       try {
-        s4d::app::readGroundTruthMotion(dir / name);
+        s4d::pipeline::readGroundTruthMotion(dir / name);
         QFAIL(name);
       } catch (const s4d::FormatError& e) {
         QVERIFY2(std::string(e.what()).find(name) != std::string::npos, e.what());
       }
     }
-    const s4d::SmplMotion m = s4d::app::readGroundTruthMotion(dir / "good.npz");
+    const s4d::SmplMotion m = s4d::pipeline::readGroundTruthMotion(dir / "good.npz");
     QCOMPARE(m.poses.size(), std::size_t(3));
     QCOMPARE(m.poses[1][0], 72.0);
     QCOMPARE(m.trans[2].z(), 1.0);
     QCOMPARE(m.betas[9], 9.0);
     std::filesystem::resize_file(dir / "good.npz", 300);  // truncated
-    QVERIFY_THROWS_EXCEPTION(s4d::FormatError, s4d::app::readGroundTruthMotion(dir / "good.npz"));
+    QVERIFY_THROWS_EXCEPTION(s4d::FormatError,
+                             s4d::pipeline::readGroundTruthMotion(dir / "good.npz"));
   }
 };
 

@@ -86,8 +86,8 @@ class TimelineLanesTest : public QObject {
     in.videoStreamTimes = {0.0, 1 / 30.0, 2 / 30.0};
     in.imuFrames = 5;
     in.imuRate = 100;
-    in.clocks.video.model = app::constantClock(100.2, 1e-3);
-    in.clocks.imu.model = app::constantClock(99.0);
+    in.clocks.video.model = pipeline::constantClock(100.2, 1e-3);
+    in.clocks.imu.model = pipeline::constantClock(99.0);
     std::vector<std::vector<Detection>> boxes(3);
     for (int f = 0; f < 3; ++f) {
       boxes[f].push_back(Detection{f, 7, {}, 1.0});
@@ -120,9 +120,9 @@ class TimelineLanesTest : public QObject {
     for (int f = 0; f < 120; ++f) in.videoStreamTimes.push_back(f / 30.0);
     in.imuFrames = 100;
     in.imuRate = 100;
-    in.clocks.video.model = app::constantClock(100.2);
+    in.clocks.video.model = pipeline::constantClock(100.2);
     in.clocks.video.model.segments.push_back({2.0, {100.5, 0.0}});
-    in.clocks.imu.model = app::constantClock(99.0);
+    in.clocks.imu.model = pipeline::constantClock(99.0);
     in.clocks.imu.model.segments.push_back({0.5, {99.05, 0.0}});
     std::vector<std::vector<Detection>> boxes(120);
     for (int f = 0; f < 120; ++f) boxes[f].push_back(Detection{f, 3, {}, 1.0});

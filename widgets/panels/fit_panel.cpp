@@ -77,6 +77,8 @@ void FitPanel::setRows(const std::vector<FitPanelRow>& rows) {
       item->setData(0, Qt::UserRole, r.key);
       if (r.state.contains("stale")) item->setForeground(1, QColor(200, 120, 0));
       if (r.state == "accepted") item->setForeground(1, QColor(0, 150, 0));
+      if (r.state.startsWith("failed")) item->setForeground(1, QColor(200, 30, 30));
+      item->setToolTip(2, r.metrics);
       tree_->addTopLevelItem(item);
     }
     for (int c = 0; c < 4; ++c)
@@ -131,9 +133,16 @@ QString FitPanel::currentPreset() const {
   return preset_->currentData().toString();
 }
 
+bool FitPanel::canAccept() const {
+  return accept_->isEnabled();
+}
+
 void FitPanel::updateButtons() {
   const bool has = !selectedKey().isEmpty();
-  accept_->setEnabled(has);
+  bool acceptable = has;
+  for (const FitPanelRow& r : rows_)
+    if (has && r.key == selectedKey()) acceptable = r.acceptable;
+  accept_->setEnabled(acceptable);
   reject_->setEnabled(has);
 }
 

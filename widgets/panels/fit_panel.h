@@ -17,11 +17,12 @@ class QComboBox;
 namespace s4d::ui {
 
 struct FitPanelRow {
-  QString key;      // fit record key ("" for queued / running fits)
-  QString frames;   // "120..219"
-  QString state;    // pending | accepted | rejected | queued | running | stale ...
-  QString metrics;  // "G-MPJPE 31.2 -> 10.1 mm, RMS 12 mm"
-  QString time;     // "3.1 s"
+  QString key;             // fit record key ("" for queued / running fits)
+  QString frames;          // "120..219"
+  QString state;           // pending | accepted | rejected | queued | running | stale ...
+  QString metrics;         // "G-MPJPE 31.2 -> 10.1 mm, RMS 12 mm"
+  QString time;            // "3.1 s"
+  bool acceptable = true;  // false for a failed fit (and queued / running rows)
 };
 
 class FitPanel : public QWidget {
@@ -35,6 +36,7 @@ class FitPanel : public QWidget {
   const FitPanelRow& row(int index) const { return rows_.at(static_cast<std::size_t>(index)); }
   QString selectedKey() const;
   void selectKey(const QString& key);
+  bool canAccept() const;  // the Accept button's state for the selected row
   void setStatus(const QString& text);
   QString status() const;
   // The picker lists `builtins`, then `current` when it is a file, then "From file...".

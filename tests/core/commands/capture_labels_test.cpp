@@ -11,22 +11,22 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cached_capture.h"
 #include "command_runner.h"
 #include "core/base/error.h"
 #include "core/body/lbs.h"
 #include "core/body/procedural_body.h"
-#include "core/commands/capture_labels.h"
 #include "core/fit/fit_input.h"
 #include "core/mocap/bvh_to_smpl.h"
+#include "core/pipeline/capture_labels.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
-#include "cached_capture.h"
 #include "test_support.h"
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -340,4 +340,4 @@ TEST(CmdMakeLabels, WritesTheLabelsWithTheProjectsClock) {
 }
 
 }  // namespace
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline

@@ -11,14 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cached_capture.h"
 #include "core/commands/command.h"
-#include "core/commands/fit_records.h"
 #include "core/labels/labels.h"
+#include "core/pipeline/fit_records.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/synth/generator.h"
-#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -41,7 +41,7 @@ TEST_F(CmdFitProject, PointEditsChangeTheFitAndMarkItStale) {
   const test::TempDir& dir = *dir_;
   const std::string seq = (dir.path() / "seq").string();
   const fs::path project = dir.path() / "p.s4dproj";
-  const std::string key = fit::fitRecordKey("joint", 10, 29);
+  const std::string key = pipeline::fitRecordKey("joint", 10, 29);
   std::string out, err;
   ASSERT_EQ(
       runNamedCommand("fit", {seq, "--segment", "10:29", "--project", project.string(), "--json"},
@@ -53,15 +53,15 @@ TEST_F(CmdFitProject, PointEditsChangeTheFitAndMarkItStale) {
   std::vector<double> rmsBefore;
   {
     ProjectStore store(project);
-    const auto s = fit::readFitSummaries(store);
+    const auto s = pipeline::readFitSummaries(store);
     ASSERT_EQ(s.size(), 1u);
-    EXPECT_EQ(s[0].fingerprint, fit::fitInputFingerprint(seq, &store));
+    EXPECT_EQ(s[0].fingerprint, pipeline::fitInputFingerprint(seq, &store));
     rmsBefore = s[0].frameDataRms;
     for (const double v : rmsBefore) EXPECT_TRUE(std::isfinite(v));
     // The annotator marks frames 14..17 invalid: the stored fit is stale now.
     for (int f = 14; f <= 17; ++f)
       store.putFrameItem(annotation_kinds::kHumanPointEdit, 0, f, R"({"invalid": true})");
-    EXPECT_NE(s[0].fingerprint, fit::fitInputFingerprint(seq, &store));
+    EXPECT_NE(s[0].fingerprint, pipeline::fitInputFingerprint(seq, &store));
   }
   ASSERT_EQ(
       runNamedCommand("fit", {seq, "--segment", "10:29", "--project", project.string(), "--json"},
@@ -73,9 +73,9 @@ TEST_F(CmdFitProject, PointEditsChangeTheFitAndMarkItStale) {
   EXPECT_EQ(j["point_edits"]["invalid_frames"], 4);
   EXPECT_GT(j["point_edits"]["points_removed"].get<int>(), 40);
   ProjectStore store(project);
-  const auto s = fit::readFitSummaries(store);
+  const auto s = pipeline::readFitSummaries(store);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_EQ(s[0].fingerprint, fit::fitInputFingerprint(seq, &store));  // fresh again
+  EXPECT_EQ(s[0].fingerprint, pipeline::fitInputFingerprint(seq, &store));  // fresh again
   ASSERT_EQ(s[0].frameDataRms.size(), 20u);
   for (int i = 0; i < 20; ++i) {
     const bool edited = i + 10 >= 14 && i + 10 <= 17;
@@ -123,7 +123,7 @@ TEST_F(CmdFitProject, RefineCameraLowersTheKeypointErrorAndIsStored) {
             0.8 * c["keypoint_rms_px_before"].get<double>());
   ProjectStore store(project);
   const auto r = nlohmann::json::parse(
-      *store.get(annotation_kinds::kFitResult, fit::fitRecordKey("joint", 5, 44)));
+      *store.get(annotation_kinds::kFitResult, pipeline::fitRecordKey("joint", 5, 44)));
   ASSERT_TRUE(r.contains("camera"));
   EXPECT_EQ(r["camera"]["video_frames"].size(), c["video_frames"].get<std::size_t>());
   EXPECT_EQ(r["camera"]["cam_pose"].size(), r["camera"]["video_frames"].size());

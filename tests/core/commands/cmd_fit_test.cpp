@@ -8,14 +8,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cached_capture.h"
 #include "core/commands/command.h"
-#include "core/commands/fit_records.h"
+#include "core/pipeline/fit_records.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
-#include "cached_capture.h"
 #include "test_support.h"
 #include "tests/core/commands/command_runner.h"
 
@@ -119,41 +119,82 @@ TEST_F(CmdFit, ProjectStoresPendingResultAndMotionUndoably) {
       << err;
   EXPECT_NE(out.find("vs ground truth"), std::string::npos) << out;
   ProjectStore store(project);
-  const std::string key = fit::fitRecordKey("joint", 20, 44);
+  const std::string key = pipeline::fitRecordKey("joint", 20, 44);
   const auto result = store.get(annotation_kinds::kFitResult, key);
   ASSERT_TRUE(result);
   const auto r = nlohmann::json::parse(*result);
   EXPECT_EQ(r["state"], "pending");
-  EXPECT_EQ(r["input"], fit::fitInputFingerprint(seq(), &store));
+  EXPECT_EQ(r["input"], pipeline::fitInputFingerprint(seq(), &store));
   EXPECT_EQ(r["metrics"]["frame_data_rms"].size(), 25u);
-  const auto motion = fit::readFitMotion(store, key);
+  const auto motion = pipeline::readFitMotion(store, key);
   ASSERT_TRUE(motion);
   EXPECT_EQ(motion->poses.size(), 25u);
   EXPECT_EQ(motion->first, 20);
-  const auto summaries = fit::readFitSummaries(store);
+  const auto summaries = pipeline::readFitSummaries(store);
   ASSERT_EQ(summaries.size(), 1u);
   EXPECT_EQ(summaries[0].first, 20);
   EXPECT_EQ(summaries[0].last, 44);
   EXPECT_EQ(summaries[0].state, "pending");
   // Accepting is undoable, and so is the stored fit itself (the command's undo stack).
   UndoStack undo(store);
-  undo.push(fit::setFitStateCommand(store, key, "accepted"));
-  EXPECT_EQ(fit::readFitSummaries(store)[0].state, "accepted");
+  undo.push(pipeline::setFitStateCommand(store, key, "accepted"));
+  EXPECT_EQ(pipeline::readFitSummaries(store)[0].state, "accepted");
   ASSERT_TRUE(undo.undo());
-  EXPECT_EQ(fit::readFitSummaries(store)[0].state, "pending");
+  EXPECT_EQ(pipeline::readFitSummaries(store)[0].state, "pending");
   ASSERT_TRUE(undo.undo());
   EXPECT_FALSE(store.get(annotation_kinds::kFitResult, key));
   EXPECT_FALSE(store.get(annotation_kinds::kFitMotion, key));
-  EXPECT_THROW(fit::setFitStateCommand(store, key, "accepted"), InvalidArgument);
+  EXPECT_THROW(pipeline::setFitStateCommand(store, key, "accepted"), InvalidArgument);
+}
+
+TEST_F(CmdFit, AcceptTakesTheConvergedSegmentsAndEvalThenReadsThem) {
+  const fs::path project = path("accept.s4dproj");
+  std::string out, err;
+  ASSERT_EQ(runNamedCommand(
+                "fit", {seq(), "--k", "60", "--project", project.string(), "--accept", "--json"},
+                out, err),
+            kExitOk)
+      << err;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["project"], project.string());
+  EXPECT_EQ(j["failed_segments"], 0);
+  ASSERT_GE(j["segments"].size(), 2u);
+  for (const auto& s : j["segments"]) {
+    EXPECT_EQ(s["state"], "converged") << s.dump();
+    EXPECT_TRUE(s.value("accepted", false)) << s.dump();
+  }
+  {
+    ProjectStore store(project);
+    for (const auto& s : pipeline::readFitSummaries(store)) EXPECT_EQ(s.state, "accepted");
+    // Each accept is its own undo step after its fit: the last one undone leaves it pending.
+    UndoStack undo(store);
+    EXPECT_EQ(undo.count(), 2 * j["segments"].size());
+    ASSERT_TRUE(undo.undo());
+    EXPECT_EQ(pipeline::readFitSummaries(store).back().state, "pending");
+    ASSERT_TRUE(undo.redo());
+  }
+  // eval --project now reads the accepted fit: its G-MPJPE is the fit's, not the IMU's.
+  ASSERT_EQ(
+      runNamedCommand(
+          "eval", {seq(), "--project", project.string(), "--reference", "ground_truth", "--json"},
+          out, err),
+      kExitOk)
+      << err;
+  const double evalGlobal = nlohmann::json::parse(out)["g_mpjpe"].get<double>();
+  const double fitGlobal = j["ground_truth"]["fit"]["g_mpjpe_mm"].get<double>();
+  const double imuGlobal = j["ground_truth"]["imu"]["g_mpjpe_mm"].get<double>();
+  EXPECT_NEAR(evalGlobal, fitGlobal, 0.5);
+  EXPECT_LT(evalGlobal, 0.5 * imuGlobal);
+  EXPECT_EQ(run({seq(), "--accept"}, out, err), kExitUsage);  // --accept needs --project
 }
 
 TEST_F(CmdFit, FingerprintChangesWithCalibration) {
   ProjectStore store(path("fp.s4dproj"));
-  const std::string before = fit::fitInputFingerprint(seq(), &store);
-  EXPECT_EQ(before, fit::fitInputFingerprint(seq(), &store));
+  const std::string before = pipeline::fitInputFingerprint(seq(), &store);
+  EXPECT_EQ(before, pipeline::fitInputFingerprint(seq(), &store));
   store.put(annotation_kinds::kExtrinsics, "lidar2cam",
             R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]})");
-  EXPECT_NE(before, fit::fitInputFingerprint(seq(), &store));
+  EXPECT_NE(before, pipeline::fitInputFingerprint(seq(), &store));
 }
 
 TEST_F(CmdFit, BadSegmentsAreUsageErrors) {

@@ -316,7 +316,6 @@ TEST(ExportSequence, OverlayVideoHasTheFramesAndDiffersFromTheSource) {
   test::TempDir dir("exvideo");
   ExportOptions o;
   o.video.maxFrames = 12;
-  o.video.pointStride = 2;
   const auto r = run(dir / "out", "video", o);
   ASSERT_EQ(r.files.size(), 1u);
   VideoReader out(r.files[0]);

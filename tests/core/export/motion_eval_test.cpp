@@ -11,11 +11,11 @@
 #include "core/base/error.h"
 #include "core/base/file_util.h"
 #include "core/body/lbs.h"
-#include "core/export/current_motion.h"
 #include "core/export/motion_eval.h"
 #include "core/export/motion_sources.h"
 #include "core/labels/labels.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/current_motion.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "generated_sequence.h"
@@ -78,7 +78,7 @@ void putTruthSegment(ProjectStore& store, const std::string& id, std::size_t fir
 
 TEST(CurrentMotion, WithoutProjectIsTheImuMotionOfTheLabels) {
   const auto& l = loaded().labels;
-  const CurrentMotion m = currentMotion(l, nullptr);
+  const pipeline::CurrentMotion m = pipeline::currentMotion(l, nullptr);
   ASSERT_EQ(m.motion.size(), l.frameNum.size());
   EXPECT_EQ(m.motion.poses, l.secondPerson.motion.poses);
   EXPECT_EQ(m.fittedFrames(), 0u);
@@ -93,7 +93,7 @@ TEST(CurrentMotion, AcceptedSegmentsReplaceTheImuFramesPendingOnesDoNot) {
   putTruthSegment(store, "c", 60, 64, "rejected");
   const auto& l = loaded().labels;
   const auto& gt = loaded().truth.motion;
-  const CurrentMotion m = currentMotion(l, &store);
+  const pipeline::CurrentMotion m = pipeline::currentMotion(l, &store);
   EXPECT_EQ(m.acceptedSegments, 1);
   EXPECT_EQ(m.fittedFrames(), 20u);
   for (std::size_t i = 0; i < m.motion.size(); ++i) {
@@ -111,7 +111,7 @@ TEST(CurrentMotion, MalformedAcceptedFitIsAFormatErrorNamingTheProject) {
   auto expectBad = [&](const std::string& motion, const std::string& problem) {
     store.put(ak::kFitMotion, "x", motion);
     try {
-      currentMotion(loaded().labels, &store);
+      pipeline::currentMotion(loaded().labels, &store);
       FAIL() << "no error for " << motion;
     } catch (const FormatError& e) {
       EXPECT_NE(std::string(e.what()).find("bad.s4dproj"), std::string::npos) << e.what();
@@ -174,7 +174,7 @@ double rmse(const std::vector<double>& v) {
 
 FramedMotion imuEstimate(ProjectStore* store = nullptr) {
   const auto& l = loaded().labels;
-  return {currentMotion(l, store).motion, l.frameNum, "imu"};
+  return {pipeline::currentMotion(l, store).motion, l.frameNum, "imu"};
 }
 
 TEST(MotionEval, ImuMotionAgainstGroundTruthMatchesHandComputedErrors) {

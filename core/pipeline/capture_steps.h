@@ -18,13 +18,15 @@
 #include "core/mapping/scene_mesh.h"
 #include "core/mocap/bvh_to_smpl.h"
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 
 // <seq>/lidar_data/<seq>_map.pcd and <seq>/lidar_data/<seq>_mesh.ply.
 std::filesystem::path defaultMapPath(const std::filesystem::path& sequence);
 std::filesystem::path defaultMeshPath(const std::filesystem::path& sequence);
 // <seq>/<seq>_detections_hog_mot.txt (or _coco.json).
 std::filesystem::path defaultDetectionsPath(const std::filesystem::path& sequence, bool coco);
+// <folder>/<video stem>_detections_hog_mot.txt (or _coco.json) beside a video file.
+std::filesystem::path defaultVideoDetectionsPath(const std::filesystem::path& video, bool coco);
 // <bvh folder>/<bvh stem>.npz: mocap_data/<seq>_second.npz, the IMU motion the studio reads.
 std::filesystem::path defaultMotionPath(const std::filesystem::path& bvh);
 
@@ -57,6 +59,7 @@ MapBuildOutcome buildSceneMapFiles(const MapBuildRequest& request, JobContext& j
 
 struct DetectRequest {
   std::filesystem::path sequence;  // its video (SequenceLayout::video)
+  std::filesystem::path video;     // or this video file (out defaults to beside it)
   detect::VideoDetectionOptions run;
   // imageScale <= 0: chosen from the video height (frames resized to about 540 px tall).
   detect::HogDetectorOptions hog = [] {
@@ -96,4 +99,4 @@ struct BvhConvertOutcome {
 // BVH -> SMPL poses and translation, written as the mocap npz.
 BvhConvertOutcome convertBvhToFile(const BvhConvertRequest& request, JobContext& job);
 
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline

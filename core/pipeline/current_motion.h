@@ -12,8 +12,10 @@
 #include "core/model/smpl_params.h"
 
 namespace s4d {
-
 class ProjectStore;
+}
+
+namespace s4d::pipeline {
 
 struct CurrentMotion {
   SmplMotion motion;  // one entry per label frame (frame_num order), betas of the labels
@@ -30,4 +32,4 @@ struct CurrentMotion {
 // pose and mocap_trans differ in length.
 CurrentMotion currentMotion(const labels::Labels& labels, ProjectStore* store);
 
-}  // namespace s4d
+}  // namespace s4d::pipeline

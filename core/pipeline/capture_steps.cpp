@@ -1,4 +1,4 @@
-#include "core/commands/capture_steps.h"
+#include "core/pipeline/capture_steps.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,7 +13,7 @@
 #include "core/sequence/sequence_layout.h"
 #include "core/video/video_reader.h"
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
@@ -41,6 +41,10 @@ fs::path defaultMeshPath(const fs::path& seq) {
 fs::path defaultDetectionsPath(const fs::path& seq, bool coco) {
   return seq /
          (sequenceName(seq) + (coco ? "_detections_hog_coco.json" : "_detections_hog_mot.txt"));
+}
+fs::path defaultVideoDetectionsPath(const fs::path& video, bool coco) {
+  return video.parent_path() /
+         (video.stem().string() + (coco ? "_detections_hog_coco.json" : "_detections_hog_mot.txt"));
 }
 fs::path defaultMotionPath(const fs::path& bvh) {
   return bvh.parent_path() / (bvh.stem().string() + ".npz");
@@ -79,10 +83,15 @@ MapBuildOutcome buildSceneMapFiles(const MapBuildRequest& r, JobContext& job) {
 DetectOutcome detectPeopleToFile(const DetectRequest& r, JobContext& job) {
   if (r.run.stride < 1) throw InvalidArgument("the detection stride must be at least 1");
   DetectOutcome o;
-  const SequenceLayout layout = discoverSequence(r.sequence);
-  if (layout.video.empty()) throw FormatError(r.sequence.string(), "the sequence has no video");
-  o.video = layout.video;
-  o.out = r.out.empty() ? defaultDetectionsPath(layout.root, r.coco) : r.out;
+  if (!r.video.empty()) {
+    o.video = r.video;
+    o.out = r.out.empty() ? defaultVideoDetectionsPath(r.video, r.coco) : r.out;
+  } else {
+    const SequenceLayout layout = discoverSequence(r.sequence);
+    if (layout.video.empty()) throw FormatError(r.sequence.string(), "the sequence has no video");
+    o.video = layout.video;
+    o.out = r.out.empty() ? defaultDetectionsPath(layout.root, r.coco) : r.out;
+  }
   refuseExisting(o.out, r.overwrite);
   VideoReader video(o.video);
   detect::HogDetectorOptions hogOptions = r.hog;
@@ -123,4 +132,4 @@ BvhConvertOutcome convertBvhToFile(const BvhConvertRequest& r, JobContext& job) 
   return o;
 }
 
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline

@@ -1,4 +1,4 @@
-#include "core/commands/fit_records.h"
+#include "core/pipeline/fit_records.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,18 +7,21 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
+#include "core/eval/joint_metrics.h"
 #include "core/project/annotation_commands.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/macro_command.h"
 #include "core/project/project_store.h"
 #include "core/sequence/sequence_layout.h"
 
-namespace s4d::fit {
+namespace s4d::pipeline {
 namespace {
 
 using nlohmann::json;
 
-json lossJson(const LossTerms& l) {
+}  // namespace
+
+json lossTermsJson(const fit::LossTerms& l) {
   return {{"mesh_to_points", l.meshToPoints},
           {"contact", l.contact},
           {"foot_slide", l.footSlide},
@@ -31,6 +34,8 @@ json lossJson(const LossTerms& l) {
           {"pose_prior", l.posePrior},
           {"total", l.total()}};
 }
+
+namespace {
 
 // NaN is not JSON: frames without data are null.
 json nullableArray(const std::vector<double>& v) {
@@ -63,9 +68,9 @@ std::string fitRecordKey(const std::string& method, int first, int last) {
   return method + "_" + std::to_string(first) + "_" + std::to_string(last);
 }
 
-FitRecord makeFitRecord(const FitResult& segment, const std::vector<SmplPose>& poses,
+FitRecord makeFitRecord(const fit::FitResult& segment, const std::vector<SmplPose>& poses,
                         const std::vector<Eigen::Vector3d>& trans, int motionFirst,
-                        const FitInput& input, const std::string& method,
+                        const fit::FitInput& input, const std::string& method,
                         const std::string& fingerprint) {
   FitRecord r;
   r.method = method;
@@ -85,20 +90,27 @@ FitRecord makeFitRecord(const FitResult& segment, const std::vector<SmplPose>& p
   r.iterations = segment.iterations;
   r.initial = segment.initial;
   r.final = segment.final;
+  r.termination = segment.termination;
+  if (segment.failed()) {
+    r.state = "failed";
+    r.failure = segment.failure;
+  }
   return r;
 }
 
 std::unique_ptr<Command> storeFitRecordCommand(const FitRecord& r) {
   json metrics = {{"seconds", r.seconds},
                   {"iterations", r.iterations},
-                  {"initial", lossJson(r.initial)},
-                  {"final", lossJson(r.final)},
+                  {"initial", lossTermsJson(r.initial)},
+                  {"final", lossTermsJson(r.final)},
                   {"frame_data_rms", nullableArray(r.frameDataRms)},
                   {"frame_data_rms_imu", nullableArray(r.frameDataRmsImu)}};
   if (r.imuGlobalMpjpe) metrics["imu_g_mpjpe_mm"] = *r.imuGlobalMpjpe;
   if (r.fitGlobalMpjpe) metrics["fit_g_mpjpe_mm"] = *r.fitGlobalMpjpe;
+  if (!r.termination.empty()) metrics["termination"] = r.termination;
   json result = {
       {"state", r.state}, {"method", r.method}, {"input", r.fingerprint}, {"metrics", metrics}};
+  if (!r.failure.empty()) result["failure"] = r.failure;
   if (!r.cameraFrames.empty()) {
     json poses = json::array();
     for (const Eigen::Matrix4d& m : r.cameraPoses) {
@@ -139,12 +151,41 @@ std::unique_ptr<Command> setFitStateCommand(ProjectStore& store, const std::stri
   json v = json::parse(*text, nullptr, false);
   if (!v.is_object())
     throw FormatError(store.file().string(), "fit.result '" + key + "' is not an object");
+  if (state == "accepted" && v.value("state", "") == "failed")
+    throw InvalidArgument("fit " + key + " failed (" +
+                          v.value("failure", std::string("no reason")) +
+                          "): a failed fit cannot be accepted");
   v["state"] = state;
   const std::string verb = state == "accepted"   ? "Accept"
                            : state == "rejected" ? "Reject"
                                                  : "Reopen";
   return std::make_unique<SetAnnotationCommand>(annotation_kinds::kFitResult, key, v.dump(),
                                                 verb + " fit " + key);
+}
+
+FitDecision decideFitsCommand(ProjectStore& store, int first, int last, const std::string& state) {
+  if (state != "pending" && state != "accepted" && state != "rejected")
+    throw InvalidArgument("fit state must be pending, accepted or rejected");
+  FitDecision d;
+  std::vector<std::unique_ptr<Command>> parts;
+  for (const FitSummary& s : readFitSummaries(store)) {
+    if (s.first < first || s.last > last || s.state == state) continue;
+    if (s.state == "failed") {
+      if (state == "accepted") d.skippedFailed.push_back(s.key);
+      if (state == "accepted" || state == "pending") continue;
+    }
+    parts.push_back(setFitStateCommand(store, s.key, state));
+    d.keys.push_back(s.key);
+  }
+  if (parts.empty()) return d;
+  const std::string verb = state == "accepted"   ? "Accept"
+                           : state == "rejected" ? "Reject"
+                                                 : "Reopen";
+  d.command = std::make_unique<MacroCommand>(verb + " " + std::to_string(parts.size()) +
+                                                 " fit(s) in frames " + std::to_string(first) +
+                                                 ".." + std::to_string(last),
+                                             std::move(parts));
+  return d;
 }
 
 std::vector<FitSummary> readFitSummaries(ProjectStore& store) {
@@ -159,6 +200,7 @@ std::vector<FitSummary> readFitSummaries(ProjectStore& store) {
       s.state = v.value("state", "pending");
       s.method = v.value("method", "joint");
       s.fingerprint = v.value("input", "");
+      s.failure = v.value("failure", "");
       if (const auto seg = store.get(annotation_kinds::kSegment, e.key)) {
         const json j = json::parse(*seg);
         s.first = j.at("first").get<int>();
@@ -166,6 +208,7 @@ std::vector<FitSummary> readFitSummaries(ProjectStore& store) {
       }
       const json m = v.value("metrics", json::object());
       s.seconds = m.value("seconds", 0.0);
+      s.iterations = m.value("iterations", 0);
       if (m.contains("final")) s.finalLoss = m["final"].value("total", 0.0);
       if (m.contains("initial")) s.initialLoss = m["initial"].value("total", 0.0);
       if (m.contains("imu_g_mpjpe_mm")) s.imuGlobalMpjpe = m["imu_g_mpjpe_mm"].get<double>();
@@ -213,8 +256,28 @@ std::optional<FitRecord> readFitMotion(ProjectStore& store, const std::string& k
   return r;
 }
 
-std::vector<HumanPointEdit> readHumanPointEdits(ProjectStore& store) {
-  std::vector<HumanPointEdit> out;
+void addTruthErrors(FitRecord& r, const fit::FitInput& in, const SmplMotion& truth) {
+  if (r.first < 0 || r.last >= static_cast<int>(truth.size()) ||
+      r.last >= static_cast<int>(in.frames.size()) ||
+      r.poses.size() != static_cast<std::size_t>(r.last - r.first + 1))
+    throw InvalidArgument("fit record " + r.key + ": the truth or the input does not cover it");
+  SmplMotion t, imu, fitted;
+  t.betas = imu.betas = fitted.betas = in.betas;
+  for (int i = r.first; i <= r.last; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    t.poses.push_back(truth.poses[k]);
+    t.trans.push_back(truth.trans[k]);
+    imu.poses.push_back(in.frames[k].imuPose);
+    imu.trans.push_back(in.frames[k].imuTrans);
+  }
+  fitted.poses = r.poses;
+  fitted.trans = r.trans;
+  r.imuGlobalMpjpe = eval::compareMotions(*in.model, imu, t, false).meanGlobalMpjpe;
+  r.fitGlobalMpjpe = eval::compareMotions(*in.model, fitted, t, false).meanGlobalMpjpe;
+}
+
+std::vector<fit::HumanPointEdit> readHumanPointEdits(ProjectStore& store) {
+  std::vector<fit::HumanPointEdit> out;
   for (const FrameItem& item : store.trackItems(annotation_kinds::kHumanPointEdit, 0))
     out.push_back({item.frame, item.value});
   return out;
@@ -241,4 +304,4 @@ std::string fitInputFingerprint(const std::filesystem::path& sequenceDir, Projec
   return hex;
 }
 
-}  // namespace s4d::fit
+}  // namespace s4d::pipeline

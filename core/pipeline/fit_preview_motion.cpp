@@ -1,11 +1,11 @@
-#include "app/window/fit_preview_motion.h"
+#include "core/pipeline/fit_preview_motion.h"
 
-#include "app/window/accepted_fit_motion.h"
+#include "core/pipeline/accepted_fit_motion.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 FrameMotion fitPreviewMotion(const SceneLayerData& data, ProjectStore& store,
-                             const fit::FitRecord* extra) {
+                             const pipeline::FitRecord* extra) {
   FrameMotion out = acceptedFitMotion(data, store);
   if (!extra || data.imu.empty()) return out;
   if (out.empty()) {
@@ -37,4 +37,4 @@ std::vector<int> lidarFrameOfRow(const FrameMotion& imu) {
   return out;
 }
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <vector>
 
-#include "app/window/scene_layer_data.h"
+#include "core/pipeline/scene_layer_data.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 // Throws FormatError naming the npz when it cannot be read.
 FrameMotion npzMotionOnLidarFrames(const std::filesystem::path& npz,
                                    const std::vector<double>& lidarTimes, const BodyModel& model);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

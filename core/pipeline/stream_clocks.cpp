@@ -1,14 +1,16 @@
-#include "app/window/stream_clocks.h"
+#include "core/pipeline/stream_clocks.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
+#include "core/base/error.h"
 #include "core/labels/dataset_params.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 #include "core/sync/sync_session.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 namespace {
 
 StreamClock fromKeys(const std::vector<double>& lidarKeys, const std::vector<double>& streamKeys,
@@ -17,15 +19,6 @@ StreamClock fromKeys(const std::vector<double>& lidarKeys, const std::vector<dou
       std::isfinite(streamKeys.front()))
     return {constantClock(lidarKeys.front() - streamKeys.front()), "dataset_params"};
   return {constantClock(firstLidarTime), "first LiDAR frame"};
-}
-
-bool readClock(ProjectStore& store, const char* key, StreamClock& out) {
-  const auto text = store.get(annotation_kinds::kClockModel, key);
-  if (!text) return false;
-  auto clock = sync::parseClockValue(*text);
-  if (!clock || clock->segments.empty()) return false;
-  out = {std::move(*clock), "project"};
-  return true;
 }
 
 }  // namespace
@@ -46,9 +39,27 @@ StreamClocks defaultStreamClocks(const labels::DatasetParams* params, double fir
   return c;
 }
 
-void applyProjectClocks(ProjectStore& store, StreamClocks& clocks) {
-  if (!readClock(store, "video", clocks.video)) readClock(store, "rgb", clocks.video);
-  if (!readClock(store, "imu", clocks.imu)) readClock(store, "mocap", clocks.imu);
+std::optional<sync::PiecewiseClock> readProjectClock(ProjectStore& store, ClockStream stream) {
+  const auto keys =
+      stream == ClockStream::Video ? std::array{"rgb", "video"} : std::array{"mocap", "imu"};
+  for (const char* key : keys) {
+    const auto text = store.get(annotation_kinds::kClockModel, key);
+    if (!text) continue;
+    auto clock = sync::parseClockValue(*text);
+    if (!clock || clock->segments.empty())
+      throw FormatError(store.file().string(),
+                        std::string(annotation_kinds::kClockModel) + " '" + key +
+                            "': not a clock model (offset, scale, segments)");
+    return clock;
+  }
+  return std::nullopt;
 }
 
-}  // namespace s4d::app
+void applyProjectClocks(ProjectStore& store, StreamClocks& clocks) {
+  auto video = readProjectClock(store, ClockStream::Video);
+  auto imu = readProjectClock(store, ClockStream::Imu);
+  if (video) clocks.video = {std::move(*video), "project"};
+  if (imu) clocks.imu = {std::move(*imu), "project"};
+}
+
+}  // namespace s4d::pipeline

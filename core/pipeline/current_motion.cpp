@@ -1,4 +1,4 @@
-#include "core/export/current_motion.h"
+#include "core/pipeline/current_motion.h"
 
 #include <cmath>
 
@@ -8,7 +8,7 @@
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 
-namespace s4d {
+namespace s4d::pipeline {
 namespace {
 
 // Rows of `width` numbers from nested ([[...], ...]) or flat JSON arrays.
@@ -104,4 +104,4 @@ CurrentMotion currentMotion(const labels::Labels& labels, ProjectStore* store) {
   return current;
 }
 
-}  // namespace s4d
+}  // namespace s4d::pipeline

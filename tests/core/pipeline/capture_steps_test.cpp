@@ -9,16 +9,16 @@
 #include <fstream>
 
 #include "core/base/error.h"
-#include "core/commands/capture_steps.h"
 #include "core/formats/bvh.h"
 #include "core/formats/mot_text.h"
 #include "core/formats/trajectory_io.h"
 #include "core/mocap/bvh_to_smpl.h"
+#include "core/pipeline/capture_steps.h"
 #include "core/pointcloud/pcd.h"
 #include "core/sequence/sequence_layout.h"
 #include "test_support.h"
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -212,4 +212,4 @@ TEST(CaptureSteps, DetectsThePedestrianAndWritesWhereTheTrackerLooks) {
 }
 
 }  // namespace
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline

@@ -1,4 +1,5 @@
-#include "core/commands/capture_labels.h"
+#include "core/pipeline/capture_labels.h"
+#include "core/pipeline/stream_clocks.h"
 
 #include <cmath>
 
@@ -15,7 +16,7 @@
 #include "core/sequence/sequence_layout.h"
 #include "core/sync/sync_session.h"
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
@@ -66,15 +67,7 @@ fs::path defaultLabelsPath(const fs::path& sequence) {
 
 void readProjectInputs(ProjectStore& store, CaptureLabelsRequest& r) {
   const std::string file = store.file().string();
-  for (const char* key : {"mocap", "imu"}) {
-    const auto value = store.get(annotation_kinds::kClockModel, key);
-    if (!value) continue;
-    r.mocapClock = sync::parseClockValue(*value);
-    if (!r.mocapClock)
-      throw FormatError(file, std::string("sync.clock '") + key +
-                                  "': not a clock model (offset, scale, segments)");
-    break;
-  }
+  r.mocapClock = readProjectClock(store, ClockStream::Imu);
   if (const auto value = store.get(annotation_kinds::kImuToWorld, "R_WI")) {
     const auto stored = calib::parseImuWorldValue(*value);
     if (!stored) throw FormatError(file, "calib.imu_world 'R_WI': not a 3x3 rotation matrix");
@@ -200,4 +193,4 @@ CaptureLabelsOutcome writeCaptureLabels(const CaptureLabelsRequest& r, JobContex
   return o;
 }
 
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline

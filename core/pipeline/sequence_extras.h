@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "app/window/stream_clocks.h"
 #include "core/base/job.h"
 #include "core/overlay/overlay_sources.h"
+#include "core/pipeline/stream_clocks.h"
 
 namespace s4d {
 class Sequence;
 }
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 struct TimeCurve {
   std::vector<double> times;  // master time
@@ -27,7 +27,7 @@ struct SequenceExtras {
   StreamClocks defaultClocks;
   int imuFrames = 0;
   double imuRate = 100.0;
-  TimeCurve leftFoot, rightFoot;      // metres, world z, from the labels' IMU motion
+  TimeCurve leftFoot, rightFoot;  // metres, world z, from the labels' IMU motion
   // The same from the mocap npz at its own rate (100 Hz), on the IMU stream's clock (map
   // with the IMU clock model); empty without an npz.
   TimeCurve imuLeftFoot, imuRightFoot;
@@ -38,4 +38,4 @@ struct SequenceExtras {
 // Never throws for a bad part: its problem is listed and the rest still loads.
 SequenceExtras loadSequenceExtras(const Sequence& sequence, JobContext& job);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

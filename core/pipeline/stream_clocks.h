@@ -5,6 +5,7 @@
 // stream starting with the first LiDAR frame. Qt-free. The project's clock may be piecewise
 // (a frame drop): every mapping goes through all of its segments.
 
+#include <optional>
 #include <string>
 
 #include "core/sync/clock_model.h"
@@ -16,7 +17,7 @@ struct DatasetParams;
 }
 }  // namespace s4d
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 // One segment over all stream times: t_master = (1 + drift) * t_stream + offset.
 sync::PiecewiseClock constantClock(double offset, double drift = 0.0);
@@ -33,10 +34,17 @@ struct StreamClocks {
 // `params` may be null (no dataset_params.json).
 StreamClocks defaultStreamClocks(const labels::DatasetParams* params, double firstLidarTime);
 
-// Replaces a default by the project's sync.clock of that stream (key "video" or "rgb",
-// "imu" or "mocap": {"offset", "scale"} with t_master = scale * t + offset, and "segments"
-// after a frame drop, read by sync::parseClockValue). Entries that cannot be read are
-// skipped (the default stays).
+enum class ClockStream { Video, Imu };
+
+// The project's sync.clock of a stream, the one reader of it: key "rgb" (as the sync session
+// writes it), else "video", for the video; "mocap", else "imu", for the IMU ({"offset",
+// "scale"} with t_master = scale * t + offset, and "segments" after a frame drop, read by
+// sync::parseClockValue). nullopt when neither key is stored; FormatError naming the project
+// file for a value that is not a clock model.
+std::optional<sync::PiecewiseClock> readProjectClock(ProjectStore& store, ClockStream stream);
+
+// Replaces each default by the project's clock of that stream where one is stored. Throws
+// FormatError as readProjectClock (the defaults are then unchanged).
 void applyProjectClocks(ProjectStore& store, StreamClocks& clocks);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

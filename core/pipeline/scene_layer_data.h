@@ -30,7 +30,7 @@ struct SceneLod;
 struct SequenceLayout;
 }  // namespace s4d
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 struct SceneLayerDataOptions {
   bool loadSceneMap = true;
@@ -96,4 +96,4 @@ BodyMeshes bodiesAt(const SceneLayerData& data, int frame, const FrameMotion* fi
 std::optional<Eigen::Matrix4d> cameraPoseAt(const Eigen::Matrix4d& lidarToCamera,
                                             const Trajectory& lidar, int frame);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -1,4 +1,4 @@
-#include "app/window/scene_layer_data.h"
+#include "core/pipeline/scene_layer_data.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -6,18 +6,18 @@
 
 #include <Eigen/Geometry>
 
-#include "app/window/npz_imu_motion.h"
 #include "core/base/error.h"
 #include "core/base/log.h"
 #include "core/body/procedural_body.h"
 #include "core/labels/labels.h"
 #include "core/mapping/scene_mesh.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/npz_imu_motion.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/project/project_paths.h"
 #include "core/sequence/sequence.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 namespace {
 
 std::shared_ptr<const BodyModel> loadBodyModel(const SceneLayerDataOptions& options) {
@@ -204,4 +204,4 @@ std::optional<Eigen::Matrix4d> cameraPoseAt(const Eigen::Matrix4d& lidarToCamera
   return Eigen::Matrix4d(lidarToCamera * lidarToWorld.inverse());
 }
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -5,20 +5,20 @@
 
 #include <vector>
 
-#include "app/window/scene_layer_data.h"
-#include "core/commands/fit_records.h"
+#include "core/pipeline/fit_records.h"
+#include "core/pipeline/scene_layer_data.h"
 
 namespace s4d {
 class ProjectStore;
 }
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 // `extra` may be null (accepted fits only). Frames outside every shown fit have no body.
 FrameMotion fitPreviewMotion(const SceneLayerData& data, ProjectStore& store,
-                             const fit::FitRecord* extra);
+                             const pipeline::FitRecord* extra);
 
 // LiDAR frame of each label row of the IMU motion (-1 where none shows it).
 std::vector<int> lidarFrameOfRow(const FrameMotion& imu);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

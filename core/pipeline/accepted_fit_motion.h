@@ -5,13 +5,13 @@
 
 #include <string>
 
-#include "app/window/scene_layer_data.h"
+#include "core/pipeline/scene_layer_data.h"
 
 namespace s4d {
 class ProjectStore;
 }
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 // Empty when no segment is accepted. Throws FormatError naming the project file for a
 // malformed accepted fit.motion.
@@ -21,4 +21,4 @@ FrameMotion acceptedFitMotion(const SceneLayerData& data, ProjectStore& store);
 // a cheap check before re-reading the motions after a project edit.
 std::string acceptedFitSignature(ProjectStore& store);
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -1,10 +1,10 @@
-#include "app/window/npz_imu_motion.h"
+#include "core/pipeline/npz_imu_motion.h"
 
 #include <cmath>
 
 #include "core/mocap/bvh_to_smpl.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 FrameMotion npzMotionOnLidarFrames(const std::filesystem::path& npz,
                                    const std::vector<double>& lidarTimes, const BodyModel& model) {
@@ -21,4 +21,4 @@ FrameMotion npzMotionOnLidarFrames(const std::filesystem::path& npz,
   return out;
 }
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -1,4 +1,5 @@
-#include "app/window/sequence_extras.h"
+#include "core/pipeline/sequence_extras.h"
+#include "core/pipeline/video_overlay.h"
 
 #include <filesystem>
 
@@ -7,17 +8,8 @@
 #include "core/sequence/sequence.h"
 #include "core/sync/jump_peaks.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 namespace {
-
-overlay::OverlayFiles overlayFiles(const SequenceLayout& l) {
-  overlay::OverlayFiles f;
-  f.labels = l.labels;
-  f.datasetParams = l.datasetParams;
-  f.detectionsMot = l.detectionsMot;
-  f.detectionsCoco = l.detectionsCoco;
-  return f;
-}
 
 void addFootCurves(const overlay::OverlayInputs& in, const std::vector<double>& lidarTimes,
                    SequenceExtras& out) {
@@ -75,7 +67,7 @@ SequenceExtras loadSequenceExtras(const Sequence& seq, JobContext& job) {
   job.throwIfCancelled();
   try {
     auto in = std::make_shared<overlay::OverlayInputs>(overlay::loadOverlayInputs(
-        overlayFiles(layout), seq.lidarTrajectory(), seq.lidarFrameCount()));
+        overlayFilesOf(layout), seq.lidarTrajectory(), seq.lidarFrameCount()));
     for (const auto& note : in->notes) out.problems.push_back(note);
     job.reportProgress(0.7, "foot heights");
     job.throwIfCancelled();
@@ -100,4 +92,4 @@ SequenceExtras loadSequenceExtras(const Sequence& seq, JobContext& job) {
   return out;
 }
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

@@ -1,11 +1,11 @@
-#include "app/window/accepted_fit_motion.h"
+#include "core/pipeline/accepted_fit_motion.h"
 
-#include "core/export/current_motion.h"
 #include "core/labels/labels.h"
+#include "core/pipeline/current_motion.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
 
-namespace s4d::app {
+namespace s4d::pipeline {
 
 FrameMotion acceptedFitMotion(const SceneLayerData& data, ProjectStore& store) {
   FrameMotion out;
@@ -33,4 +33,4 @@ std::string acceptedFitSignature(ProjectStore& store) {
   return s;
 }
 
-}  // namespace s4d::app
+}  // namespace s4d::pipeline

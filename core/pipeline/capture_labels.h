@@ -36,7 +36,7 @@ namespace s4d {
 class ProjectStore;
 }
 
-namespace s4d::capture {
+namespace s4d::pipeline {
 
 struct CaptureLabelsRequest {
   std::filesystem::path sequence;
@@ -84,4 +84,4 @@ CaptureLabelsOutcome writeCaptureLabels(const CaptureLabelsRequest& request, Job
 // <seq>/<seq>_labels.pkl.
 std::filesystem::path defaultLabelsPath(const std::filesystem::path& sequence);
 
-}  // namespace s4d::capture
+}  // namespace s4d::pipeline
