@@ -11,6 +11,12 @@ add_test(NAME test_headless_cli COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
          bash ${CMAKE_CURRENT_SOURCE_DIR}/test_headless_cli.sh $<TARGET_FILE:sloper4d-studio> ${CMAKE_BINARY_DIR}/test-tmp/cli)
 set_tests_properties(test_headless_cli PROPERTIES LABELS "app;cli" TIMEOUT 600)
 
+# The batch example's whole chain on a generated capture (scripts/batch_example.sh).
+add_test(NAME test_batch_chain COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/test_batch_chain.sh $<TARGET_FILE:sloper4d-studio>
+         ${CMAKE_BINARY_DIR}/test-tmp/chain ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_batch_chain PROPERTIES LABELS "app;cli" TIMEOUT 900)
+
 add_executable(test_review_panes test_review_panes.cpp)
 set_target_properties(test_review_panes PROPERTIES AUTOMOC ON)
 target_link_libraries(test_review_panes PRIVATE s4d_app s4d_testsupport Qt6::Test)
