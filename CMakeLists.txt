@@ -17,6 +17,18 @@ option(S4D_BUILD_TESTS "Build the test suite" ON)
 option(S4D_BUILD_BENCH "Build the benchmarks (tests/bench)" ON)
 option(S4D_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(S4D_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
+option(S4D_USE_CCACHE "Compile through ccache when it is installed" ON)
+
+# ccache: a rebuild of the same sources in another clone (CI's, after the session's) is mostly
+# cache hits. Paths under the source tree are hashed relative to it (CCACHE_BASEDIR) and the
+# build folder is not hashed, so two clones in different folders share their entries.
+find_program(S4D_CCACHE_PROGRAM ccache)
+if(S4D_USE_CCACHE AND S4D_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(_s4d_launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+                    ${S4D_CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_s4d_launcher})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_s4d_launcher})
+endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
