@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,9 +14,46 @@
 namespace s4d {
 namespace fs = std::filesystem;
 
+namespace {
+
+const char* kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "a special file";
+}
+
+}  // namespace
+
+int openRegularFile(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    struct stat st {};
+    // A directory opens read-only on Linux; other refusals say what the entry is.
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw FormatError(path.string(),
+                        std::string("is ") + kindOf(st.st_mode) + ", not a regular file");
+    throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(err));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const mode_t mode = st.st_mode;
+    ::close(fd);
+    throw FormatError(path.string(), std::string("is ") + kindOf(mode) + ", not a regular file");
+  }
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  return fd;
+}
+
+void requireRegularFile(const fs::path& path) {
+  ::close(openRegularFile(path));
+}
+
 std::vector<std::uint8_t> readFileBytes(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw FormatError(path.string(), "is a directory, not a file");
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   const auto size = static_cast<std::size_t>(in.tellg());

@@ -9,6 +9,16 @@
 
 namespace s4d {
 
+// Opens `path` for reading and refuses anything but a regular file, before any read and
+// without blocking (opening a FIFO for reading would wait for a writer): FormatError(path,
+// "is a FIFO, not a regular file") for a FIFO, a directory, a socket or a device, and
+// FormatError(path, "cannot open: ...") when it is missing or unreadable. Returns the file
+// descriptor (close-on-exec, blocking reads).
+int openRegularFile(const std::filesystem::path& path);
+// The same check for readers that open by name themselves (streams, FFmpeg): throws as
+// openRegularFile, opens nothing.
+void requireRegularFile(const std::filesystem::path& path);
+
 // Whole file into memory; throws FormatError(path, "cannot open ...") when unreadable.
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path);
 std::string readFileText(const std::filesystem::path& path);

@@ -284,6 +284,7 @@ Trajectory readCaptureTimePoses(const std::filesystem::path& path,
 
 TrajectoryFormat detectTrajectoryFormat(const std::filesystem::path& path) {
   // Only the first data line matters: stream it instead of loading the whole file.
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   std::string raw;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/limits.h"
 #include "core/npz/atomic_file.h"
 #include "core/npz/npy.h"
@@ -244,6 +245,7 @@ std::size_t FileRangeSource::read(std::uint8_t* dst, std::size_t n) {
 }
 
 NpyArray readNpy(const std::filesystem::path& path) {
+  requireRegularFile(path);
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   std::error_code ec;

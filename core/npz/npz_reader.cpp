@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/limits.h"
 #include "core/npz/npy_stream.h"
 #include "core/npz/npz.h"
@@ -21,6 +22,7 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 FilePtr openOrThrow(const std::filesystem::path& path) {
+  requireRegularFile(path);
   FilePtr f(std::fopen(path.c_str(), "rb"));
   if (!f) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   return f;

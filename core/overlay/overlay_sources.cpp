@@ -17,7 +17,8 @@ namespace {
 
 bool isFile(const fs::path& p) {
   std::error_code ec;
-  return !p.empty() && fs::is_regular_file(p, ec);
+  // Any entry by that name: a folder or a FIFO there is read, and refused by name.
+  return !p.empty() && fs::exists(fs::symlink_status(p, ec));
 }
 
 std::vector<std::vector<Detection>> byFrame(const std::vector<Detection>& detections) {

@@ -9,14 +9,13 @@
 #include <string>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/limits.h"
 
 namespace s4d {
 
 int openForReading(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw FormatError(path.string(), std::string("cannot open: ") + std::strerror(errno));
-  return fd;
+  return openRegularFile(path);
 }
 
 void closeFile(int fd) {

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/limits.h"
 
 namespace s4d {
@@ -189,6 +190,7 @@ PcdHeader parsePcdHeader(const std::string& file, std::string_view bytes) {
 }
 
 PcdHeader readPcdHeader(const std::filesystem::path& path) {
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), "cannot open");
   std::string buf(64 * 1024, '\0');

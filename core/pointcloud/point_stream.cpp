@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/pointcloud/pcd.h"
 #include "core/pointcloud/ply.h"
 
@@ -11,6 +12,7 @@ namespace s4d {
 namespace {
 
 std::string readHead(const std::filesystem::path& path) {
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), "cannot open");
   std::string head(1 << 20, '\0');

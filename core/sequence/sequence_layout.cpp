@@ -22,13 +22,15 @@ bool hasExtension(const fs::path& p, std::initializer_list<const char*> exts) {
   return false;
 }
 
-// The files directly in `dir` with one of the extensions, sorted by name.
+// The entries directly in `dir` with one of the extensions, sorted by name. Whatever their
+// type: a folder or a FIFO named like the file is picked, so that reading it names the
+// problem ("is a FIFO, not a regular file") instead of the file being reported missing.
 std::vector<fs::path> filesIn(const fs::path& dir, std::initializer_list<const char*> exts) {
   std::vector<fs::path> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file(ec) && hasExtension(e.path(), exts)) out.push_back(e.path());
+    if (hasExtension(e.path(), exts)) out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -70,7 +72,7 @@ SequenceLayout discoverSequence(const fs::path& rootIn) {
     l.lidarFramesDir = lidar;  // raw exports put the timed frames directly in lidar_data/
   else
     notes.push_back("no LiDAR frames (lidar_data/lidar_frames_rot/ or lidar_data/<t>.pcd)");
-  if (fs::is_regular_file(lidar / "lidar_trajectory.txt", ec))
+  if (fs::exists(fs::symlink_status(lidar / "lidar_trajectory.txt", ec)))
     l.lidarTrajectory = lidar / "lidar_trajectory.txt";
   else
     notes.push_back("no LiDAR trajectory (lidar_data/lidar_trajectory.txt)");
@@ -97,7 +99,7 @@ SequenceLayout discoverSequence(const fs::path& rootIn) {
       l.labels = p;
   }
   if (l.labels.empty()) notes.push_back("no labels (<seq>_labels.pkl)");
-  if (fs::is_regular_file(l.root / "dataset_params.json", ec))
+  if (fs::exists(fs::symlink_status(l.root / "dataset_params.json", ec)))
     l.datasetParams = l.root / "dataset_params.json";
 
   // Detections: <seq>_*coco*.json / <seq>_*mot*.txt beside the labels, or in detections/.

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/formats/bvh.h"
 #include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
@@ -38,7 +39,8 @@ void summarizeBvh(StreamSummary& s, const fs::path& path) {
 
 void summarizeNpz(StreamSummary& s, const fs::path& path) {
   NpzReader npz(path);
-  if (!npz.contains("poses")) s.problems.push_back("no 'poses' array");
+  if (!npz.contains("poses"))
+    s.problems.push_back("no 'poses' array");
   else {
     const NpyArray poses = npz.read("poses");
     poses.expectShape({-1, 72});
@@ -67,6 +69,7 @@ void summarizeDetections(StreamSummary& s, const fs::path& path, bool coco) {
 }
 
 std::size_t plyVertexCount(const fs::path& path) {
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
@@ -99,18 +102,28 @@ StreamSummary summarizeStream(const char* name, const fs::path& path) {
   StreamSummary s = summarizePresence(name, path);
   if (!s.present) return s;
   try {
-    if (!std::strcmp(name, "video")) summarizeVideo(s, path);
-    else if (!std::strcmp(name, "mocap_bvh")) summarizeBvh(s, path);
-    else if (!std::strcmp(name, "imu_npz")) summarizeNpz(s, path);
-    else if (!std::strcmp(name, "labels")) summarizeLabels(s, path);
-    else if (!std::strcmp(name, "labels_mask")) s.count = labels::readLabelMasks(path).masks.size();
-    else if (!std::strcmp(name, "dataset_params")) (void)labels::readDatasetParams(path);
-    else if (!std::strcmp(name, "detections_coco")) summarizeDetections(s, path, true);
-    else if (!std::strcmp(name, "detections_mot")) summarizeDetections(s, path, false);
+    if (!std::strcmp(name, "video"))
+      summarizeVideo(s, path);
+    else if (!std::strcmp(name, "mocap_bvh"))
+      summarizeBvh(s, path);
+    else if (!std::strcmp(name, "imu_npz"))
+      summarizeNpz(s, path);
+    else if (!std::strcmp(name, "labels"))
+      summarizeLabels(s, path);
+    else if (!std::strcmp(name, "labels_mask"))
+      s.count = labels::readLabelMasks(path).masks.size();
+    else if (!std::strcmp(name, "dataset_params"))
+      (void)labels::readDatasetParams(path);
+    else if (!std::strcmp(name, "detections_coco"))
+      summarizeDetections(s, path, true);
+    else if (!std::strcmp(name, "detections_mot"))
+      summarizeDetections(s, path, false);
     else if (!std::strcmp(name, "scene_map")) {
       // Only the header: maps can hold tens of millions of points.
-      if (path.extension() == ".pcd") s.count = readPcdHeader(path).points;
-      else s.count = plyVertexCount(path);
+      if (path.extension() == ".pcd")
+        s.count = readPcdHeader(path).points;
+      else
+        s.count = plyVertexCount(path);
     }
   } catch (const std::exception& e) {
     s.problems.push_back(e.what());

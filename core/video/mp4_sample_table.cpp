@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/limits.h"
 
 namespace s4d::mp4 {
@@ -232,6 +233,7 @@ void readTrak(Reader r, MovieSamples& movie, const std::string& file) {
 
 MovieSamples readMovieSamples(const std::filesystem::path& path) {
   const std::string file = path.string();
+  requireRegularFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw FormatError(file, "cannot open");
   const auto fileSize = static_cast<std::uint64_t>(in.tellg());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/base/log.h"
 #include "core/video/ffmpeg_common.h"
 #include "core/video/video_index_builder.h"
@@ -78,7 +79,7 @@ void VideoReader::Impl::open() {
   ff::routeLogs();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw FormatError(file, "file does not exist");
-  if (fs::is_directory(path, ec)) throw FormatError(file, "is a folder, not a video file");
+  requireRegularFile(path);  // a folder or a FIFO: named, never handed to FFmpeg (which blocks)
   AVFormatContext* raw = nullptr;
   int ret = avformat_open_input(&raw, file.c_str(), nullptr, nullptr);
   if (ret < 0) throw FormatError(file, "cannot open as a video: " + ff::errorText(ret));

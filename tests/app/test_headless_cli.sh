@@ -42,5 +42,14 @@ assert s["lidar"]["problems"] == [] and s["trajectory"]["problems"] == []
 PY
 check info-text 0 "$BIN" --headless info "$TMP/seq"; expect_text info-text "$TMP/out.txt" "lidar: 100 items"
 
+# A FIFO in place of a LiDAR frame is refused by name, never waited on.
+cp -r "$TMP/seq" "$TMP/fifo_seq"
+frame=$(ls "$TMP/fifo_seq/lidar_data/lidar_frames_rot" | sed -n 10p)
+rm "$TMP/fifo_seq/lidar_data/lidar_frames_rot/$frame"
+mkfifo "$TMP/fifo_seq/lidar_data/lidar_frames_rot/$frame"
+check segment-fifo 3 timeout 120 "$BIN" --headless segment "$TMP/fifo_seq" --out "$TMP/fifo_points.json"
+expect_text segment-fifo-named "$TMP/err.txt" "$frame: is a FIFO, not a regular file"
+check info-fifo 0 timeout 60 "$BIN" --headless info "$TMP/fifo_seq"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -1,14 +1,16 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
+#include "cached_capture.h"
 #include "core/base/error.h"
+#include "core/base/file_util.h"
 #include "core/sequence/sequence.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
-#include "cached_capture.h"
 #include "test_support.h"
 
 using namespace s4d;
@@ -20,6 +22,17 @@ const StreamSummary& stream(const Sequence& s, const std::string& name) {
   for (const auto& x : s.summaries())
     if (x.name == name) return x;
   throw std::runtime_error("no stream " + name);
+}
+
+template <class F>
+void expectNamedError(F f, const fs::path& file, const std::string& problem) {
+  try {
+    f();
+    ADD_FAILURE() << "no error for " << file;
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
@@ -46,7 +59,8 @@ TEST(Sequence, GeneratedSequenceOpensWithEveryStream) {
   for (const auto& s : seq->summaries())
     if (s.name != "labels_mask") {
       EXPECT_TRUE(s.present) << s.name;
-      EXPECT_TRUE(s.problems.empty()) << s.name << ": " << (s.problems.empty() ? "" : s.problems[0]);
+      EXPECT_TRUE(s.problems.empty())
+          << s.name << ": " << (s.problems.empty() ? "" : s.problems[0]);
     }
   // Frames load lazily and exactly once per cache residency.
   const auto f0 = seq->lidarFrame(0);
@@ -65,10 +79,12 @@ TEST(Sequence, PartialFolderOpensAndSaysWhatIsMissing) {
   fs::create_directories(root / "lidar_data" / "lidar_frames_rot");
   // Real Hesai frames, renamed the SLOPER4D way.
   const fs::path src = test::sharedTestData() / "lidar/pjlab_top_center_seq5";
-  const char* names[] = {"2021-10-26-16-21-29-568", "2021-10-26-16-21-29-468", "2021-10-26-16-21-29-668"};
+  const char* names[] = {"2021-10-26-16-21-29-568", "2021-10-26-16-21-29-468",
+                         "2021-10-26-16-21-29-668"};
   const char* stems[] = {"1635236489_568", "1635236489_468", "1635236489_668"};
   for (int i = 0; i < 3; ++i)
-    fs::copy_file(src / (std::string(names[i]) + ".pcd"), root / "lidar_data/lidar_frames_rot" / (std::string(stems[i]) + ".pcd"));
+    fs::copy_file(src / (std::string(names[i]) + ".pcd"),
+                  root / "lidar_data/lidar_frames_rot" / (std::string(stems[i]) + ".pcd"));
   std::ofstream(root / "lidar_data/lidar_frames_rot/notes.pcd") << "not a frame";
   const auto seq = Sequence::open(root);
   ASSERT_EQ(seq->lidarFrameCount(), 3u);
@@ -81,7 +97,8 @@ TEST(Sequence, PartialFolderOpensAndSaysWhatIsMissing) {
   EXPECT_FALSE(stream(*seq, "video").present);
   EXPECT_FALSE(stream(*seq, "trajectory").present);
   bool notedVideo = false;
-  for (const auto& n : seq->layout().notes) notedVideo = notedVideo || n.find("no video") != std::string::npos;
+  for (const auto& n : seq->layout().notes)
+    notedVideo = notedVideo || n.find("no video") != std::string::npos;
   EXPECT_TRUE(notedVideo);
   EXPECT_EQ(seq->layout().defaultProjectFile(), root / "seq007_real.s4dproj");
 }
@@ -91,7 +108,8 @@ TEST(Sequence, BrokenFilesBecomeProblemsNotCrashes) {
   const fs::path root = dir / "seq009";
   fs::create_directories(root / "lidar_data/lidar_frames_rot");
   fs::create_directories(root / "rgb_data");
-  std::ofstream(root / "lidar_data/lidar_trajectory.txt") << "0 1 2 3 0 0 0 1 100.0\n1 nan 2 3 0 0 0 1 100.05\n";
+  std::ofstream(root / "lidar_data/lidar_trajectory.txt")
+      << "0 1 2 3 0 0 0 1 100.0\n1 nan 2 3 0 0 0 1 100.05\n";
   std::ofstream(root / "rgb_data/seq009.MP4") << "this is not a video";
   std::ofstream(root / "seq009_labels.pkl") << "\x80\x04garbage";
   const auto seq = Sequence::open(root);
@@ -112,4 +130,40 @@ TEST(Sequence, NotAFolderIsAFormatErrorNamingIt) {
   } catch (const FormatError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/seq");
   }
+}
+
+// A FIFO or a folder where a file should be is read and refused by name, never waited on
+// (opening a FIFO for reading blocks until a writer comes) and never reported as missing.
+TEST(Sequence, FifosAndFoldersWhereFilesShouldBeAreNamedProblems) {
+  test::TempDir dir("fifo");
+  const fs::path root = dir / "seq010";
+  fs::create_directories(root / "lidar_data/lidar_frames_rot");
+  fs::create_directories(root / "rgb_data/seq010.MP4");  // a folder named like the video
+  fs::create_directories(root / "seq010_labels.pkl");    // and one named like the labels
+  const fs::path src = test::sharedTestData() / "lidar/pjlab_top_center_seq5";
+  fs::copy_file(src / "2021-10-26-16-21-29-468.pcd",
+                root / "lidar_data/lidar_frames_rot/1635236489_468.pcd");
+  const fs::path fifoFrame = root / "lidar_data/lidar_frames_rot/1635236489_568.pcd";
+  ASSERT_EQ(::mkfifo(fifoFrame.c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((root / "lidar_data/lidar_trajectory.txt").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((root / "dataset_params.json").c_str(), 0600), 0);
+  const auto seq = Sequence::open(root);
+  const auto problemOf = [&](const std::string& name, const std::string& what) {
+    const auto& s = stream(*seq, name);
+    EXPECT_TRUE(s.present) << name;
+    for (const auto& p : s.problems)
+      if (p.find(what) != std::string::npos) return p;
+    return std::string("no '" + what + "' problem in " + name);
+  };
+  EXPECT_NE(problemOf("trajectory", "is a FIFO").find("lidar_trajectory.txt"), std::string::npos);
+  EXPECT_NE(problemOf("video", "is a directory").find("seq010.MP4"), std::string::npos);
+  EXPECT_NE(problemOf("labels", "is a directory").find("seq010_labels.pkl"), std::string::npos);
+  EXPECT_EQ(seq->layout().datasetParams, root / "dataset_params.json");
+  // The FIFO frame is listed by its name and refused when read; the real one still loads.
+  ASSERT_EQ(seq->lidarFrameCount(), 2u);
+  EXPECT_GT(seq->lidarFrame(0)->size(), 30000u);
+  expectNamedError([&] { seq->lidarFrame(1); }, fifoFrame, "is a FIFO");
+  expectNamedError([&] { readFileBytes(root / "dataset_params.json"); },
+                   root / "dataset_params.json", "is a FIFO, not a regular file");
+  expectNamedError([&] { readFileBytes(root / "rgb_data"); }, root / "rgb_data", "is a directory");
 }
