@@ -19,13 +19,12 @@
 #include "app/window/sequence_view_controller.h"
 #include "core/base/error.h"
 #include "core/base/log.h"
-#include "core/eval/joint_metrics.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/fit_point_edits.h"
 #include "core/fit/fit_presets.h"
-#include "core/fit/sequence_fitter.h"
 #include "core/pipeline/accepted_fit_motion.h"
 #include "core/pipeline/fit_preview_motion.h"
+#include "core/pipeline/fit_run.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
@@ -247,16 +246,14 @@ void FitController::startNext() {
                                     req.projectFile);
           input = std::move(edited);
         }
-        if (req.last >= static_cast<int>(input->frames.size()))
-          throw InvalidArgument("the fit range lies outside the label frames");
         SubJobContext fitJob(job, 0.1, 1.0);
-        const fit::SequenceFitResult r =
-            fit::fitSequence(*input, req.first, req.last, options, fitJob);
-        for (const fit::FitResult& s : r.segments) {
-          records->push_back(pipeline::makeFitRecord(s, r.poses, r.trans, r.first, *input, "joint",
-                                                     req.fingerprint));
-          if (cache->truth) pipeline::addTruthErrors(records->back(), *input, *cache->truth);
-        }
+        pipeline::FitRunRequest run;
+        run.first = req.first;
+        run.last = req.last;
+        run.options = options;
+        run.fingerprint = req.fingerprint;
+        run.truth = cache->truth.get();
+        *records = pipeline::runFit(*input, run, fitJob).records;
       },
       [this, records, root] {
         runningJob_ = 0;

@@ -21,8 +21,9 @@
 #include "core/fit/segment_camera.h"
 #include "core/fit/sequence_fitter.h"
 #include "core/npz/npz.h"
-#include "core/pipeline/scene_layer_data.h"
 #include "core/pipeline/fit_records.h"
+#include "core/pipeline/fit_run.h"
+#include "core/pipeline/scene_layer_data.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 
@@ -136,23 +137,26 @@ int run(CommandContext& ctx) {
   const Range range = parseSegment(args.get("segment"), static_cast<int>(input.frames.size()));
   SubJobContext fitJob(ctx.job, 0.1, 1.0);
 
-  std::vector<fit::FitResult> segments;
-  std::vector<SmplPose> poses;
-  std::vector<Eigen::Vector3d> trans;
-  double seconds = 0;
-  if (method == "joint") {
-    fit::SequenceFitResult r = fit::fitSequence(input, range.first, range.last, options, fitJob);
-    segments = std::move(r.segments);
-    poses = std::move(r.poses);
-    trans = std::move(r.trans);
-    seconds = r.seconds;
-  } else {
-    fit::FitResult r = fit::icpBaseline(input, range.first, range.last, options, fitJob);
-    poses = r.poses;
-    trans = r.trans;
-    seconds = r.seconds;
-    segments.push_back(std::move(r));
+  // The truth, when the sequence has one: each record's errors and the report's.
+  const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
+  std::optional<SmplMotion> fullTruth;
+  if (fs::exists(truthFile)) {
+    fullTruth = pipeline::readGroundTruthMotion(truthFile);
+    if (fullTruth->size() != input.frames.size())
+      throw FormatError(truthFile.string(), "frame count differs from the labels");
   }
+  pipeline::FitRunRequest request;
+  request.first = range.first;
+  request.last = range.last;
+  request.method = method;
+  request.options = options;
+  request.fingerprint = store ? pipeline::fitInputFingerprint(seq, &*store) : std::string();
+  request.truth = fullTruth ? &*fullTruth : nullptr;
+  pipeline::FitRun run = pipeline::runFit(input, request, fitJob);
+  const std::vector<fit::FitResult>& segments = run.fit.segments;
+  const std::vector<SmplPose>& poses = run.fit.poses;
+  const std::vector<Eigen::Vector3d>& trans = run.fit.trans;
+  const double seconds = run.fit.seconds;
 
   // Camera refinement per segment, on the joined motion.
   std::vector<fit::SegmentCameraResult> cameras;
@@ -189,13 +193,8 @@ int run(CommandContext& ctx) {
           {"keypoint_rms_px_before", cameras[i].keypointRmsBefore},
           {"keypoint_rms_px_after", cameras[i].keypointRmsAfter}};
   }
-  const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
-  std::optional<SmplMotion> fullTruth;
-  if (fs::exists(truthFile)) {
-    SmplMotion truth = pipeline::readGroundTruthMotion(truthFile);
-    if (truth.size() != input.frames.size())
-      throw FormatError(truthFile.string(), "frame count differs from the labels");
-    fullTruth = truth;
+  if (fullTruth) {
+    SmplMotion truth = *fullTruth;
     truth = slice(truth, range.first, range.last);
     truth.betas = input.betas;
     SmplMotion imu, fitted;
@@ -218,11 +217,9 @@ int run(CommandContext& ctx) {
   }
   if (args.has("project")) {
     UndoStack undo(*store);
-    const std::string fingerprint = pipeline::fitInputFingerprint(seq, &*store);
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const auto& s = segments[i];
-      pipeline::FitRecord record =
-          pipeline::makeFitRecord(s, poses, trans, range.first, input, method, fingerprint);
+      pipeline::FitRecord& record = run.records[i];
       if (i < cameras.size()) {
         record.cameraFrames = cameras[i].videoFrames;
         for (const auto& c : cameras[i].frames)
@@ -230,7 +227,6 @@ int run(CommandContext& ctx) {
         record.cameraRmsBefore = cameras[i].keypointRmsBefore;
         record.cameraRmsAfter = cameras[i].keypointRmsAfter;
       }
-      if (fullTruth) pipeline::addTruthErrors(record, input, *fullTruth);
       undo.push(pipeline::storeFitRecordCommand(record));
       // --accept takes the segments of this run that converged (one more undo step each).
       if (args.has("accept") && !s.failed()) {

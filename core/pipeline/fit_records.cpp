@@ -142,10 +142,21 @@ std::unique_ptr<Command> storeFitRecordCommand(const FitRecord& r) {
       "Fit frames " + std::to_string(r.first) + ".." + std::to_string(r.last), std::move(parts));
 }
 
+namespace {
+
+// The undo text's verb of a decision; InvalidArgument for a state a user cannot set.
+const char* decisionVerb(const std::string& state) {
+  if (state == "accepted") return "Accept";
+  if (state == "rejected") return "Reject";
+  if (state == "pending") return "Reopen";
+  throw InvalidArgument("fit state must be pending, accepted or rejected");
+}
+
+}  // namespace
+
 std::unique_ptr<Command> setFitStateCommand(ProjectStore& store, const std::string& key,
                                             const std::string& state) {
-  if (state != "pending" && state != "accepted" && state != "rejected")
-    throw InvalidArgument("fit state must be pending, accepted or rejected");
+  const std::string verb = decisionVerb(state);
   const auto text = store.get(annotation_kinds::kFitResult, key);
   if (!text) throw InvalidArgument("no fit result '" + key + "' in the project");
   json v = json::parse(*text, nullptr, false);
@@ -156,16 +167,12 @@ std::unique_ptr<Command> setFitStateCommand(ProjectStore& store, const std::stri
                           v.value("failure", std::string("no reason")) +
                           "): a failed fit cannot be accepted");
   v["state"] = state;
-  const std::string verb = state == "accepted"   ? "Accept"
-                           : state == "rejected" ? "Reject"
-                                                 : "Reopen";
   return std::make_unique<SetAnnotationCommand>(annotation_kinds::kFitResult, key, v.dump(),
                                                 verb + " fit " + key);
 }
 
 FitDecision decideFitsCommand(ProjectStore& store, int first, int last, const std::string& state) {
-  if (state != "pending" && state != "accepted" && state != "rejected")
-    throw InvalidArgument("fit state must be pending, accepted or rejected");
+  const std::string verb = decisionVerb(state);
   FitDecision d;
   std::vector<std::unique_ptr<Command>> parts;
   for (const FitSummary& s : readFitSummaries(store)) {
@@ -178,9 +185,6 @@ FitDecision decideFitsCommand(ProjectStore& store, int first, int last, const st
     d.keys.push_back(s.key);
   }
   if (parts.empty()) return d;
-  const std::string verb = state == "accepted"   ? "Accept"
-                           : state == "rejected" ? "Reject"
-                                                 : "Reopen";
   d.command = std::make_unique<MacroCommand>(verb + " " + std::to_string(parts.size()) +
                                                  " fit(s) in frames " + std::to_string(first) +
                                                  ".." + std::to_string(last),

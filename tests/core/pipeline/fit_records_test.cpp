@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include "core/base/error.h"
+#include "core/base/job.h"
 #include "core/fit/fit_input.h"
 #include "core/fit/segment_fitter.h"
 #include "core/pipeline/fit_records.h"
+#include "core/pipeline/fit_run.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "test_support.h"
@@ -85,6 +87,22 @@ TEST(FitRecords, ARangeDecisionSkipsFailedFitsAndIsOneUndoStep) {
   EXPECT_EQ(fits[0].state, "pending");
   EXPECT_EQ(fits[2].state, "pending");
   EXPECT_THROW(decideFitsCommand(store, 0, 29, "done"), InvalidArgument);
+}
+
+TEST(FitRun, RefusesARangeOutsideTheInputAndAnUnknownMethod) {
+  const fit::FitInput in = inputOf(10);
+  NullJobContext job;
+  FitRunRequest r;
+  r.first = 5;
+  r.last = 10;
+  EXPECT_THROW(runFit(in, r, job), InvalidArgument);
+  r.first = 6;
+  r.last = 5;
+  EXPECT_THROW(runFit(in, r, job), InvalidArgument);
+  r.first = 0;
+  r.last = 9;
+  r.method = "magic";
+  EXPECT_THROW(runFit(in, r, job), InvalidArgument);
 }
 
 }  // namespace
