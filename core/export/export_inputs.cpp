@@ -10,24 +10,10 @@
 #include "core/formats/mot_text.h"
 #include "core/pipeline/video_overlay.h"
 #include "core/project/annotation_kinds.h"
+#include "core/track/project_tracks.h"
 
 namespace s4d {
 namespace {
-
-nlohmann::json parseStored(const std::string& text, const std::string& file,
-                           const std::string& what) {
-  auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw FormatError(file, what + ": not a JSON object");
-  return j;
-}
-
-double number(const nlohmann::json& j, const char* key, const std::string& file,
-              const std::string& what) {
-  if (!j.contains(key) || !j[key].is_number()) {
-    throw FormatError(file, what + ": missing number '" + key + "'");
-  }
-  return j[key].get<double>();
-}
 
 void readCalibration(ExportInputs& in) {
   if (in.labels.rgbInfo) {
@@ -39,46 +25,11 @@ void readCalibration(ExportInputs& in) {
 
 void readTracks(ExportInputs& in) {
   if (in.project) {
-    const std::string file = in.project->file().string();
-    for (const std::int64_t track : in.project->tracks(annotation_kinds::kTrackBox)) {
-      for (const FrameItem& item : in.project->trackItems(annotation_kinds::kTrackBox, track)) {
-        const auto j = parseStored(item.value, file, "track.box");
-        if (!j.contains("box") || !j["box"].is_array() || j["box"].size() != 4) {
-          throw FormatError(file, "track.box of track " + std::to_string(track) + " frame " +
-                                      std::to_string(item.frame) + ": box must hold 4 numbers");
-        }
-        Detection d;
-        d.frame = static_cast<int>(item.frame);
-        d.trackId = static_cast<int>(track);
-        d.box = {j["box"][0].get<double>(), j["box"][1].get<double>(), j["box"][2].get<double>(),
-                 j["box"][3].get<double>()};
-        d.score = j.value("conf", 1.0);
-        if (const auto kp = j.find("keypoints"); kp != j.end()) {
-          const std::string what = "track.box of track " + std::to_string(track) + " frame " +
-                                   std::to_string(item.frame);
-          if (!kp->is_array() || kp->size() != static_cast<std::size_t>(kCocoJointCount))
-            throw FormatError(file, what + ": keypoints must be 17 x [x, y, conf]");
-          for (int k = 0; k < kCocoJointCount; ++k) {
-            const auto& p = (*kp)[static_cast<std::size_t>(k)];
-            const bool ok = p.is_array() && p.size() == 3 && p[0].is_number() && p[1].is_number() &&
-                            p[2].is_number() && std::isfinite(p[0].get<double>()) &&
-                            std::isfinite(p[1].get<double>()) && std::isfinite(p[2].get<double>());
-            if (!ok)
-              throw FormatError(
-                  file, what + ": keypoint " + std::to_string(k) + " is not 3 finite numbers");
-            d.keypoints[static_cast<std::size_t>(k)] = {p[0].get<double>(), p[1].get<double>(),
-                                                        p[2].get<double>()};
-          }
-          d.hasKeypoints = true;
-        }
-        in.tracks.push_back(d);
-      }
-    }
-    if (!in.tracks.empty()) in.tracksSource = file;
-    if (const auto p = in.project->get(annotation_kinds::kPerformerTrack, "performer")) {
-      const auto j = parseStored(*p, file, "track.performer");
-      in.performerTrack = static_cast<int>(number(j, "track", file, "track.performer"));
-    }
+    // The track module's reader of track.box / track.performer (the Tracks dock's).
+    track::ProjectTracks stored = track::loadProjectTracks(*in.project);
+    in.tracks = std::move(stored.boxes);
+    in.performerTrack = stored.performer;
+    if (!in.tracks.empty()) in.tracksSource = in.project->file().string();
   }
   const auto& mot = in.sequence->layout().detectionsMot;
   if (in.tracks.empty() && !mot.empty()) {
