@@ -353,6 +353,7 @@ Labels labelsFromValue(const Value& root, const std::string& file) {
   if (const auto info = v.find("RGB_info")) reader.rgbInfo(*info);
   if (const auto frames = v.find("RGB_frames")) reader.rgbFrames(*frames);
   labels.original = root;
+  checkLabels(labels, file);
   return labels;
 }
 

@@ -76,6 +76,14 @@ struct Labels {
 // nullopt for a name that is not a finite, non-negative time.
 std::optional<int> videoFrameOfBasename(const std::string& basename, double fps);
 
+// The one validation of a sequence's labels, which readLabels applies, so that every command
+// and the studio reach the same verdict: frame_num non-negative and increasing; every
+// per-frame array (lidar_traj, pose, mocap_trans, trans, opt_pose, opt_trans, manual_pose of
+// both persons) either absent or one row per frame_num entry, the performer's and the LiDAR
+// trajectory's finite (the scanning person's body is not checked); every point_frame
+// id one of frame_num. Throws FormatError(file, "<key>: <problem>").
+void checkLabels(const Labels& labels, const std::string& file);
+
 Labels readLabels(const std::filesystem::path& path);
 // Throws InvalidArgument when a per-frame field's length disagrees with the others.
 void writeLabels(const std::filesystem::path& path, const Labels& labels);

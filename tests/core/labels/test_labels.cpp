@@ -193,7 +193,21 @@ TEST(Labels, BadFilesNameTheKey) {
   EXPECT_EQ(problemAfter("data['second_person']['point_frame'] = [1]"),
             "second_person.point_frame: has 1 entries, point_clouds has 3");
   EXPECT_EQ(problemAfter("data['first_person']['pose'][0, 0] = np.nan"),
-            "no error");  // NaN is data
+            "no error");  // the scanning person's body is data the studio does not use
+  // checkLabels, the one verdict every command reaches: the performer's motion, the
+  // trajectory and frame_num must hold what they index.
+  EXPECT_EQ(problemAfter("data['second_person']['pose'][2, 5] = np.nan"),
+            "second_person.pose: row 2 is NaN or infinite");
+  EXPECT_EQ(problemAfter("data['second_person']['mocap_trans'][1, 0] = np.inf"),
+            "second_person.mocap_trans: row 1 is NaN or infinite");
+  EXPECT_EQ(problemAfter("data['first_person']['lidar_traj'][3, 8] = np.nan"),
+            "first_person.lidar_traj: row 3 is NaN or infinite");
+  EXPECT_EQ(problemAfter("data['frame_num'] = [0, 1, -2, 3]"),
+            "frame_num: entry 2 is -2, a negative frame index");
+  EXPECT_EQ(problemAfter("data['frame_num'] = [0, 2, 1, 3]"),
+            "frame_num: not increasing at entry 2 (2 then 1)");
+  EXPECT_EQ(problemAfter("data['frame_num'] = [0, 1]"),
+            "first_person.lidar_traj: 4 rows for the 2 entries of frame_num");
 }
 
 }  // namespace
