@@ -51,5 +51,20 @@ check segment-fifo 3 timeout 120 "$BIN" --headless segment "$TMP/fifo_seq" --out
 expect_text segment-fifo-named "$TMP/err.txt" "$frame: is a FIFO, not a regular file"
 check info-fifo 0 timeout 60 "$BIN" --headless info "$TMP/fifo_seq"
 
+# Labels that do not hold what they index are bad input (3) in every command, named.
+cp -r "$TMP/seq" "$TMP/nan_seq"
+/usr/bin/python3 - "$TMP/nan_seq" <<'PY'
+import glob, pickle, sys
+import numpy as np
+path = glob.glob(sys.argv[1] + "/*_labels.pkl")[0]
+d = pickle.load(open(path, "rb"))
+d["second_person"]["pose"][5, 3] = np.nan
+pickle.dump(d, open(path, "wb"))
+PY
+check eval-nan-labels 3 "$BIN" --headless eval "$TMP/nan_seq" --reference ground_truth
+expect_text eval-nan-named "$TMP/err.txt" "_labels.pkl: second_person.pose: row 5 is NaN or infinite"
+check export-nan-labels 3 "$BIN" --headless export "$TMP/nan_seq" --out "$TMP/nan_out" --what labels,report
+check fit-nan-labels 3 "$BIN" --headless fit "$TMP/nan_seq"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
