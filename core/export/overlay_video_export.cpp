@@ -8,7 +8,6 @@
 
 #include "core/base/error.h"
 #include "core/body/lbs.h"
-#include "core/overlay/overlay_mesh.h"
 #include "core/overlay/overlay_sources.h"
 #include "core/pipeline/video_overlay.h"
 #include "core/video/video_reader.h"
@@ -28,13 +27,13 @@ OverlayVideoFrames::OverlayVideoFrames(const ExportInputs& in, const BodyModel& 
     : impl_(new Impl{in, options, {}, nullptr}) {
   const Sequence& seq = *in.sequence;
   overlay::OverlayInputs& o = impl_->overlay;
+  // The caller's model, not owned (it outlives this object).
+  const std::shared_ptr<const BodyModel> body(std::shared_ptr<const BodyModel>(), &model);
   o = overlay::loadOverlayInputs(pipeline::overlayFilesOf(seq.layout()), seq.lidarTrajectory(),
-                                 seq.lidarFrameCount(), &in.labels);
-  // The export draws the current motion (accepted fits over the IMU) with the caller's model.
+                                 seq.lidarFrameCount(), &in.labels, body);
+  // The export draws the current motion (accepted fits over the IMU): same rows, same betas
+  // as the labels' motion the inputs shaped the body for, so only the motion is replaced.
   o.performerMotion = in.motion.motion;
-  o.body = std::shared_ptr<const BodyModel>(std::shared_ptr<const BodyModel>(), &model);
-  o.shapedBody = shapeBody(model, o.performerMotion.betas);
-  o.bodyEdges = overlay::meshEdges(model.faces());
   // The project's edited tracks replace the sequence's detection files, as in the studio.
   if (in.project && in.tracksSource == in.project->file().string())
     impl_->trackBoxes = pipeline::overlayTrackBoxes(in.tracks, in.performerTrack);
@@ -135,9 +134,8 @@ OverlayVideoSummary exportOverlayVideo(const ExportInputs& in, const BodyModel& 
     job.throwIfCancelled();
     ImageRgb8 src = reader.nextFrame();
     cv::Mat img(src.height, src.width, CV_8UC3, src.pixels.data());
-    const int lidarFrame =
-        pipeline::lidarFrameOfVideoFrame(reader.index(), in.clocks.video.model, lidarTimes, j,
-                                         tolerance);
+    const int lidarFrame = pipeline::lidarFrameOfVideoFrame(reader.index(), in.clocks.video.model,
+                                                            lidarTimes, j, tolerance);
     summary.framesWithLidar += lidarFrame >= 0 ? 1 : 0;
     paint(overlays.frame(j, lidarFrame), img);
     for (int y = 0; y < wo.height; ++y) std::copy_n(src.row(y), 3 * wo.width, out.row(y));

@@ -123,7 +123,8 @@ std::vector<std::optional<Box2d>> performerBoxesByVideoFrame(const labels::Label
 }
 
 OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& trajectory,
-                                std::size_t lidarFrames, const labels::Labels* labels) {
+                                std::size_t lidarFrames, const labels::Labels* labels,
+                                std::shared_ptr<const BodyModel> body) {
   OverlayInputs in;
   in.lidarTrajectory = trajectory;
   readDetections(files, in);
@@ -152,8 +153,10 @@ OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& tra
   if (!in.camera) in.notes.push_back("no RGB_info: nothing can be projected");
   in.performerTrack = findPerformerTrack(in.boxesByVideoFrame, performerBoxes);
   if (in.performerMotion.size() > 0) {
-    in.body = std::make_shared<const BodyModel>(
-        files.bodyModel.empty() ? makeProceduralBodyModel() : BodyModel::load(files.bodyModel));
+    in.body = body ? std::move(body)
+                   : std::make_shared<const BodyModel>(files.bodyModel.empty()
+                                                           ? makeProceduralBodyModel()
+                                                           : BodyModel::load(files.bodyModel));
     in.shapedBody = shapeBody(*in.body, in.performerMotion.betas);
     in.bodyEdges = meshEdges(in.body->faces());
   }

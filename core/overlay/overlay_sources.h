@@ -55,10 +55,11 @@ struct OverlayInputs {
 
 // Reads what exists; a missing file leaves its part empty with a note. A file that exists
 // but is broken throws FormatError naming it. `lidarFrameCount` sizes the per-frame tables.
-// `labels`, when given, is the already read files.labels (it is not read again).
+// `labels`, when given, is the already read files.labels (it is not read again); `body`, when
+// given, is the model to skin with (files.bodyModel is then not loaded).
 OverlayInputs loadOverlayInputs(const OverlayFiles& files, const Trajectory& lidarTrajectory,
-                                std::size_t lidarFrameCount,
-                                const labels::Labels* labels = nullptr);
+                                std::size_t lidarFrameCount, const labels::Labels* labels = nullptr,
+                                std::shared_ptr<const BodyModel> body = nullptr);
 
 // The track whose boxes overlap the reference boxes (one per video frame: the labels'
 // performer boxes placed on the video frame their RGB_frames file_basename names) most often with
