@@ -47,7 +47,8 @@ std::shared_ptr<const PointCloud> groundCloud(const pipeline::SceneLayerData* da
     // Aliasing the level keeps the whole LOD alive while the worker reads it.
     return std::shared_ptr<const PointCloud>(data->sceneLod, &levels[best].cloud);
   }
-  if (frame >= 0 && frame < static_cast<int>(seq.lidarFrameCount())) {
+  if (frame >= 0 && frame < static_cast<int>(seq.lidarFrameCount()) &&
+      seq.hasLidarFrame(static_cast<std::size_t>(frame))) {
     source = tr("LiDAR frame %1 (no scene map)").arg(frame);
     return seq.lidarFrame(static_cast<std::size_t>(frame));
   }

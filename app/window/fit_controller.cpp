@@ -25,6 +25,7 @@
 #include "core/pipeline/accepted_fit_motion.h"
 #include "core/pipeline/fit_preview_motion.h"
 #include "core/pipeline/fit_run.h"
+#include "core/pipeline/ground_truth.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "core/sequence/sequence.h"
@@ -49,11 +50,14 @@ struct FitController::InputCache {
     if (input && now == files) return input;
     input = std::make_shared<const fit::FitInput>(fit::loadFitInput(seq, {}, job));
     truth.reset();
-    const fs::path gt = seq / "ground_truth" / "smpl_gt.npz";
+    const fs::path gt = pipeline::groundTruthFile(seq);
     if (fs::exists(gt)) {
       try {
-        auto m = std::make_shared<SmplMotion>(pipeline::readGroundTruthMotion(gt));
-        if (m->size() == input->frames.size()) truth = std::move(m);
+        std::string why;
+        if (auto m = pipeline::truthOnFitFrames(pipeline::readGroundTruth(gt), *input, &why))
+          truth = std::make_shared<SmplMotion>(std::move(*m));
+        else
+          log::warning("fit: no ground-truth errors: ", why);
       } catch (const std::exception& e) {
         log::warning("fit: no ground-truth errors: ", e.what());
       }

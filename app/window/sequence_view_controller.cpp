@@ -240,6 +240,7 @@ void SequenceViewController::setBookmarks(std::vector<double> times) {
 void SequenceViewController::buildTimelineLanes() {
   LaneInputs in = laneExtras_;
   in.lidarTimes = sequence_->lidarTimes();
+  in.lidarGaps = sequence_->lidarTimeline().gaps;
   in.clocks = clocks_;
   in.bookmarks = bookmarks_;
   if (video_) {

@@ -137,7 +137,16 @@ std::vector<ui::TimelineLane> buildTimelineLanes(const LaneInputs& in) {
     lanes.back().id = std::move(id);
     return lanes.back();
   };
-  add("lidar", tr("LiDAR"), QColor(110, 180, 250)).instants = in.lidarTimes;
+  // A gap is a frame without points: it gets a mark on its own lane, not a LiDAR tick.
+  std::vector<double> frames, gaps;
+  frames.reserve(in.lidarTimes.size());
+  for (std::size_t i = 0, g = 0; i < in.lidarTimes.size(); ++i) {
+    while (g < in.lidarGaps.size() && in.lidarGaps[g] < i) ++g;
+    (g < in.lidarGaps.size() && in.lidarGaps[g] == i ? gaps : frames).push_back(in.lidarTimes[i]);
+  }
+  add("lidar", tr("LiDAR"), QColor(110, 180, 250)).instants = std::move(frames);
+  if (!gaps.empty())
+    add("lidar.gaps", tr("LiDAR gaps"), QColor(235, 70, 60)).instants = std::move(gaps);
   if (!in.videoStreamTimes.empty()) {
     auto& v = add("video", tr("Video"), QColor(140, 220, 140));
     v.instants.reserve(in.videoStreamTimes.size());

@@ -43,7 +43,8 @@ struct ProjectLaneData {
 ProjectLaneData readProjectLaneData(ProjectStore& store, const pipeline::StreamClocks& clocks);
 
 struct LaneInputs {
-  std::vector<double> lidarTimes;
+  std::vector<double> lidarTimes;        // every LiDAR frame of the capture, gaps included
+  std::vector<std::size_t> lidarGaps;    // frames without a PCD file (lidar_timeline.h)
   std::vector<double> videoStreamTimes;  // per video frame, seconds on the video clock
   int imuFrames = 0;
   double imuRate = 100.0;
@@ -55,7 +56,8 @@ struct LaneInputs {
   std::vector<double> bookmarks;
 };
 
-// Lane ids: lidar, video, imu, tracks, peaks.<stream>, segments, review, bookmarks (last).
+// Lane ids: lidar, lidar.gaps (when there are any), video, imu, tracks, peaks.<stream>,
+// segments, review, bookmarks (last).
 std::vector<ui::TimelineLane> buildTimelineLanes(const LaneInputs& in);
 
 }  // namespace s4d::app

@@ -23,6 +23,7 @@
 #include "core/npz/npz.h"
 #include "core/pipeline/fit_records.h"
 #include "core/pipeline/fit_run.h"
+#include "core/pipeline/ground_truth.h"
 #include "core/pipeline/scene_layer_data.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
@@ -138,12 +139,12 @@ int run(CommandContext& ctx) {
   SubJobContext fitJob(ctx.job, 0.1, 1.0);
 
   // The truth, when the sequence has one: each record's errors and the report's.
-  const fs::path truthFile = seq / "ground_truth" / "smpl_gt.npz";
+  const fs::path truthFile = pipeline::groundTruthFile(seq);
   std::optional<SmplMotion> fullTruth;
   if (fs::exists(truthFile)) {
-    fullTruth = pipeline::readGroundTruthMotion(truthFile);
-    if (fullTruth->size() != input.frames.size())
-      throw FormatError(truthFile.string(), "frame count differs from the labels");
+    std::string why;
+    fullTruth = pipeline::truthOnFitFrames(pipeline::readGroundTruth(truthFile), input, &why);
+    if (!fullTruth) throw FormatError(truthFile.string(), why);
   }
   pipeline::FitRunRequest request;
   request.first = range.first;

@@ -13,13 +13,13 @@
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
 #include "core/labels/labels.h"
-#include "core/pointcloud/lidar_frame_folder.h"
 #include "core/points/human_point_edits.h"
 #include "core/points/human_points_metrics.h"
 #include "core/points/sequence_human_segmenter.h"
 #include "core/project/annotation_kinds.h"
 #include "core/project/project_store.h"
-#include "core/sequence/sequence_layout.h"
+#include "core/sequence/labels_timeline.h"
+#include "core/sequence/sequence.h"
 
 namespace s4d::cli {
 namespace {
@@ -36,7 +36,8 @@ const char* kUsage =
     "  (micro-averaged over frames; invalid frames count as empty) and the --worst N frames\n"
     "  (default 5). The annotator's per-frame edits (human.points: removed and added points,\n"
     "  invalid marks) in SEQ/<seq>.s4dproj (or --project FILE) are applied on top, unless\n"
-    "  --no-edits.";
+    "  --no-edits. Frames are paired by time: a frame whose PCD is missing is a gap, reported\n"
+    "  ('gaps' in the JSON) and left out, and every other frame keeps its id.";
 
 Eigen::Vector3d parsePoint(const std::string& text) {
   std::stringstream ss(text);
@@ -113,13 +114,22 @@ int runSegment(CommandContext& ctx) {
     throw UsageError(e.what());
   }
 
-  const SequenceLayout layout = discoverSequence(args.positional()[0]);
+  SequenceOpenOptions open;
+  open.summarizeStreams = false;  // frames and trajectory only: the segmenter streams the frames
+  const auto sequence = Sequence::open(args.positional()[0], open);
+  const SequenceLayout& layout = sequence->layout();
   if (layout.lidarFramesDir.empty() || !std::filesystem::is_directory(layout.lidarFramesDir))
     throw FormatError(layout.root.string(), "no LiDAR frame folder (lidar_data/lidar_frames_rot)");
-  const LidarFrameFolder folder(layout.lidarFramesDir);  // the segmenter streams its frames
+  requireLidarPairing(*sequence);
+  const LidarTimeline& timeline = sequence->lidarTimeline();
+  std::vector<std::filesystem::path> framePaths;
+  for (std::size_t i = 0; i < timeline.size(); ++i)
+    framePaths.push_back(sequence->lidarFramePath(i));
   points::SegmentationGuide guide;
   if (!layout.labels.empty()) {
-    guide = points::guideFromLabels(labels::readLabels(layout.labels), folder.size());
+    const labels::Labels labels = labels::readLabels(layout.labels);
+    requireLabelsOnTimeline(labels, layout.labels.string(), timeline);
+    guide = points::guideFromLabels(labels, timeline.size());
   } else if (!options.initialPosition) {
     throw FormatError(layout.root.string(),
                       "no label file (<seq>_labels.pkl) to predict the performer from, and no "
@@ -127,7 +137,8 @@ int runSegment(CommandContext& ctx) {
   }
 
   const auto start = std::chrono::steady_clock::now();
-  points::SequenceSegmentation result = points::segmentSequence(folder, guide, options, ctx.job);
+  points::SequenceSegmentation result =
+      points::segmentSequence(framePaths, guide, options, ctx.job);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (args.has("project") && args.has("no-edits"))
@@ -151,6 +162,7 @@ int runSegment(CommandContext& ctx) {
                         {"valid_frames", result.validFrames},
                         {"points", result.totalIndices},
                         {"edited_frames", edited},
+                        {"gaps", result.gaps},
                         {"seconds", seconds},
                         {"ms_per_frame", msPerFrame},
                         {"out", out.string()}};
@@ -174,6 +186,8 @@ int runSegment(CommandContext& ctx) {
           << msPerFrame << " ms/frame)";
   if (edited) ctx.out << ", " << edited << " frames edited by the annotator";
   ctx.out << "\n";
+  if (!timeline.gaps.empty())
+    ctx.out << "capture has " << timeline.gapText() << " (no PCD file; left out)\n";
   if (score) {
     ctx.out << "vs ground truth (" << score->frames << " frames): precision " << score->precision
             << ", recall " << score->recall << " (tp " << score->truePositives << ", fp "

@@ -10,6 +10,7 @@
 #include "core/formats/mot_text.h"
 #include "core/pipeline/video_overlay.h"
 #include "core/project/annotation_kinds.h"
+#include "core/sequence/labels_timeline.h"
 #include "core/track/project_tracks.h"
 
 namespace s4d {
@@ -70,6 +71,8 @@ ExportInputs loadExportInputs(const std::filesystem::path& sequenceDir,
   const SequenceLayout& layout = in.sequence->layout();
   if (layout.labels.empty()) throw FormatError(sequenceDir.string(), "no <seq>_labels.pkl");
   in.labels = labels::readLabels(layout.labels);
+  requireLidarPairing(*in.sequence);  // exported points come from the frames: they must pair
+  requireLabelsOnTimeline(in.labels, layout.labels.string(), in.sequence->lidarTimeline());
   const auto projectFile =
       options.projectFile.empty() ? layout.defaultProjectFile() : options.projectFile;
   if (std::filesystem::is_regular_file(projectFile)) {

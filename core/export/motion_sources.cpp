@@ -8,6 +8,8 @@
 #include "core/labels/labels.h"
 #include "core/npz/npy.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/ground_truth.h"
+#include "core/sequence/sequence.h"
 
 namespace s4d {
 namespace {
@@ -16,7 +18,31 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-FramedMotion readMotionNpz(const std::filesystem::path& path, bool framesAreAllLidarFrames) {
+// The truth's rows on the capture's LiDAR frames, paired by their lidar_tstamps; rows at no
+// frame's time are left out.
+FramedMotion groundTruthOnLidarFrames(const SequenceLayout& layout,
+                                      const std::filesystem::path& path) {
+  const pipeline::GroundTruthMotion truth = pipeline::readGroundTruth(path);
+  SequenceOpenOptions open;
+  open.summarizeStreams = false;  // the frames' times are all it needs
+  const auto sequence = Sequence::open(layout.root, open);
+  const std::vector<std::int64_t> ids = pipeline::truthFrameIds(truth, sequence->lidarTimeline());
+  FramedMotion out;
+  out.source = path.string();
+  out.motion.betas = truth.motion.betas;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] < 0) continue;
+    out.motion.poses.push_back(truth.motion.poses[k]);
+    out.motion.trans.push_back(truth.motion.trans[k]);
+    out.frameIds.push_back(ids[k]);
+  }
+  if (out.frameIds.empty())
+    throw FormatError(path.string(), "no row's lidar_tstamps is the time of a LiDAR frame of " +
+                                         layout.root.string());
+  return out;
+}
+
+FramedMotion readMotionNpz(const std::filesystem::path& path) {
   const NpzReader npz(path);
   const std::string file = path.string();
   for (const char* name : {"poses", "trans"}) {
@@ -49,8 +75,6 @@ FramedMotion readMotionNpz(const std::filesystem::path& path, bool framesAreAllL
     const NpyArray f = npz.read("frames");
     f.expectShape({static_cast<std::int64_t>(n)});
     out.frameIds = f.toInt64s();
-  } else if (framesAreAllLidarFrames) {
-    for (std::uint64_t i = 0; i < n; ++i) out.frameIds.push_back(static_cast<std::int64_t>(i));
   }
   return out;
 }
@@ -85,9 +109,9 @@ FramedMotion readReferenceMotion(const SequenceLayout& layout, const std::string
     if (!std::filesystem::is_regular_file(path)) {
       throw FormatError(path.string(), "no ground truth (only generated sequences have one)");
     }
-    return readMotionNpz(path, true);
+    return groundTruthOnLidarFrames(layout, path);
   }
-  if (endsWith(spec, ".npz")) return readMotionNpz(spec, false);
+  if (endsWith(spec, ".npz")) return readMotionNpz(spec);
   if (endsWith(spec, ".pkl")) return readLabelsTruth(spec);
   throw InvalidArgument("--reference expects ground_truth, FILE.npz or FILE.pkl, got '" + spec +
                         "'");

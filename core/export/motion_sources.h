@@ -1,7 +1,8 @@
 #pragma once
 // Motions to evaluate, each with the LiDAR frames it covers, read from the places eval
 // accepts (see `eval` in core/commands):
-//   reference "ground_truth"  <seq>/ground_truth/smpl_gt.npz (one entry per LiDAR frame)
+//   reference "ground_truth"  <seq>/ground_truth/smpl_gt.npz (rows on the LiDAR frames at their
+//                             lidar_tstamps)
 //   reference FILE.npz        poses (N,72), trans (N,3), optional frames (N,) LiDAR frame
 //                             ids and betas (10,)
 //   reference FILE.pkl        a labels file: second_person opt_pose/opt_trans on frame_num

@@ -55,7 +55,8 @@ overlay::FrameOverlay OverlayVideoFrames::frame(int videoFrame, int lidarFrame) 
   r.trackBoxes = m.trackBoxes.get();
   std::shared_ptr<const PointCloud> cloud;
   if (r.layers.lidarPoints && lidarFrame >= 0 &&
-      static_cast<std::size_t>(lidarFrame) < m.in.sequence->lidarFrameCount()) {
+      static_cast<std::size_t>(lidarFrame) < m.in.sequence->lidarFrameCount() &&
+      m.in.sequence->hasLidarFrame(static_cast<std::size_t>(lidarFrame))) {  // a gap: no points
     cloud = m.in.sequence->lidarFrame(static_cast<std::size_t>(lidarFrame));
     if (m.options.pointStride > 1) {
       auto thinned = std::make_shared<PointCloud>();

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
-#include "core/pointcloud/lidar_frame_folder.h"
+#include "core/sequence/sequence.h"
 #include "core/sequence/sequence_layout.h"
 
 namespace s4d::fit {
@@ -130,20 +130,21 @@ PointEditStats applyHumanPointEdits(FitInput& input, const std::vector<HumanPoin
 }
 
 LidarFrameLoader sequenceLidarFrameLoader(const std::filesystem::path& sequenceDir) {
-  auto folder = std::make_shared<std::unique_ptr<LidarFrameFolder>>();
-  return [folder, sequenceDir](std::int64_t frameId) -> std::shared_ptr<const PointCloud> {
-    if (!*folder) {
-      const SequenceLayout layout = discoverSequence(sequenceDir);
+  auto sequence = std::make_shared<std::shared_ptr<Sequence>>();
+  return [sequence, sequenceDir](std::int64_t frameId) -> std::shared_ptr<const PointCloud> {
+    if (!*sequence) {
+      SequenceOpenOptions o;
+      o.summarizeStreams = false;
+      o.frameCacheBytes = std::size_t(64) << 20;  // edits touch few frames
+      *sequence = Sequence::open(sequenceDir, o);
+      const SequenceLayout& layout = (*sequence)->layout();
       if (layout.lidarFramesDir.empty() || !std::filesystem::is_directory(layout.lidarFramesDir))
         throw FormatError(sequenceDir.string(), "no LiDAR frame folder for the point edits");
-      LidarFrameFolderOptions o;
-      o.cacheBytes = std::size_t(64) << 20;  // edits touch few frames
-      *folder = std::make_unique<LidarFrameFolder>(layout.lidarFramesDir, o);
     }
-    if (frameId < 0 || static_cast<std::size_t>(frameId) >= (*folder)->size())
+    if (frameId < 0 || static_cast<std::size_t>(frameId) >= (*sequence)->lidarFrameCount())
       throw FormatError(sequenceDir.string(),
                         "point edit of frame " + std::to_string(frameId) + ", not a LiDAR frame");
-    return (*folder)->frame(static_cast<std::size_t>(frameId));
+    return (*sequence)->lidarFrame(static_cast<std::size_t>(frameId));  // a gap: FormatError
   };
 }
 

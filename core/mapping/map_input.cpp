@@ -4,15 +4,25 @@
 #include <string>
 
 #include "core/base/error.h"
+#include "core/base/log.h"
 #include "core/formats/trajectory_io.h"
+#include "core/sequence/lidar_timeline.h"
 #include "core/sequence/sequence_layout.h"
 
 namespace s4d::mapping {
 
 namespace fs = std::filesystem;
 
+std::vector<fs::path> MapInput::framePaths() const {
+  std::vector<fs::path> out(poses.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (hasFrame(i)) out[i] = frames->entry(std::size_t(fileOfPose[i])).path;
+  return out;
+}
+
 std::shared_ptr<const PointCloud> MapInput::worldFrame(std::size_t i) const {
-  auto frame = frames->frame(i);
+  if (!hasFrame(i)) return nullptr;
+  auto frame = frames->frame(std::size_t(fileOfPose[i]));
   Eigen::Isometry3f t;
   if (coordinates == FrameCoordinates::Sensor)
     t = sensorToWorld(i).cast<float>();
@@ -66,19 +76,29 @@ MapInput openMapInput(const fs::path& framesDir, const fs::path& trajectoryFile,
   in.poses = readSloperTrajectory(trajectoryFile);  // FormatError on NaN / bad lines
   const std::string traj = trajectoryFile.string();
   if (in.frames->empty()) throw FormatError(framesDir.string(), "no .pcd frames");
-  if (in.poses.size() != in.frames->size())
-    throw FormatError(traj, std::to_string(in.poses.size()) + " poses for " +
-                                std::to_string(in.frames->size()) + " frames in " +
-                                framesDir.string() + " (one pose per frame expected)");
   for (std::size_t i = 0; i < in.poses.size(); ++i) {
     const TimedPose& p = in.poses[i];
     if (!p.translation.allFinite() || !p.rotation.coeffs().allFinite())
       throw FormatError(traj, "pose " + std::to_string(i) + " is not finite");
-    if (std::abs(p.time - in.frames->time(i)) > options.maxTimeMismatch)
+    if (i > 0 && !(p.time > in.poses[i - 1].time))
       throw FormatError(traj, "pose " + std::to_string(i) + " at t=" + std::to_string(p.time) +
-                                  " does not match frame " +
-                                  in.frames->entry(i).path.filename().string());
+                                  " is not later than the pose before it");
   }
+  std::vector<double> fileTimes;
+  for (const auto& e : in.frames->entries()) fileTimes.push_back(e.time);
+  LidarTimeline timeline = pairLidarFrames(fileTimes, in.poses);
+  if (!timeline.unmatchedFiles.empty())
+    throw FormatError(
+        framesDir.string(),
+        std::to_string(timeline.unmatchedFiles.size()) + " frames match no pose of " + traj +
+            " within " + std::to_string(timeline.tolerance) + " s (e.g. " +
+            in.frames->entry(timeline.unmatchedFiles.front()).path.filename().string() + ")");
+  if (timeline.gaps.size() == timeline.size())
+    throw FormatError(framesDir.string(), "no frame matches a pose of " + traj);
+  in.fileOfPose = std::move(timeline.fileOfSlot);
+  in.gaps = timeline.gaps;
+  in.gapText = timeline.gapText();
+  if (!in.gaps.empty()) log::warning(framesDir.string(), ": ", in.gapText);
   return in;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The inputs of the scene map and the trajectory check: a sequence's LiDAR frame folder and
-// its sensor trajectory, paired frame by frame (one pose per frame, in time order). Frames
-// stream through the folder's bounded cache; nothing holds them all.
+// its sensor trajectory, paired by time (lidar_timeline.h): one entry per pose, with the PCD
+// whose name matches its time, or none (a gap in the capture). Frames stream through the
+// folder's bounded cache; nothing holds them all.
 
 #include <cstddef>
 #include <filesystem>
@@ -23,8 +24,6 @@ enum class FrameCoordinates { World, Sensor };
 
 struct MapInputOptions {
   FrameCoordinates coordinates = FrameCoordinates::World;
-  // A pose and its frame must agree in time within this (both are "%.3f" seconds).
-  double maxTimeMismatch = 0.02;
   std::size_t cacheBytes = std::size_t(64) << 20;  // frames kept decoded (streaming)
 };
 
@@ -33,15 +32,21 @@ struct MapInput {
   std::filesystem::path trajectoryFile;
   FrameCoordinates coordinates = FrameCoordinates::World;
   std::unique_ptr<LidarFrameFolder> frames;
-  Trajectory poses;  // poses[i] = sensor -> world of frame i
+  Trajectory poses;                        // poses[i] = sensor -> world of frame i
+  std::vector<std::ptrdiff_t> fileOfPose;  // per pose: index into `frames`, -1 for a gap
+  std::vector<std::size_t> gaps;           // poses without a frame file, ascending
+  std::string gapText;                     // "2 gaps: frame 57 (t=...), ..." or empty
   // Per frame, for World frames whose pose was replaced (useRefinedPoses): new * old^-1,
   // which moves the stored points onto the new pose. Empty or nullopt: as stored.
   std::vector<std::optional<Eigen::Isometry3d>> corrections;
 
   std::size_t size() const { return poses.size(); }
+  bool hasFrame(std::size_t i) const { return i < fileOfPose.size() && fileOfPose[i] >= 0; }
+  // Per pose: its frame's PCD, empty for a gap (for the segmenter).
+  std::vector<std::filesystem::path> framePaths() const;
   Eigen::Isometry3d sensorToWorld(std::size_t i) const { return poses.at(i).isometry(); }
   // Frame i in world coordinates (the cached cloud itself when it already is and its pose
-  // was not replaced).
+  // was not replaced); null for a gap.
   std::shared_ptr<const PointCloud> worldFrame(std::size_t i) const;
   // Takes `refined` (the file's poses with the accepted refinements, refined_trajectory.h)
   // as the trajectory: frames whose pose changed are moved onto it. Returns how many
@@ -49,9 +54,10 @@ struct MapInput {
   std::size_t useRefinedPoses(const Trajectory& refined);
 };
 
-// Pairs a frame folder with a trajectory file. Throws FormatError naming the file when the
-// folder or the trajectory is missing or unreadable, when the counts differ, when a pose's
-// time does not match its frame's, or when a pose is not finite.
+// Pairs a frame folder with a trajectory file by time. A pose without a frame is a gap (kept,
+// listed, logged). Throws FormatError naming the file when the folder or the trajectory is
+// missing or unreadable, when no frame matches a pose, when a frame's time matches no pose
+// (a mismatch time cannot resolve), or when a pose is not finite.
 MapInput openMapInput(const std::filesystem::path& framesDir,
                       const std::filesystem::path& trajectoryFile,
                       const MapInputOptions& options = {});

@@ -143,6 +143,7 @@ SceneMapResult buildSceneMap(const MapInput& input, const SceneMapOptions& optio
       job.throwIfCancelled();
       job.reportProgress((pass + double(i) / n) / passes, stage);
       const auto cloud = input.worldFrame(i);
+      if (!cloud) continue;  // a gap in the capture
       const Eigen::Vector3d sensor = input.poses[i].translation;
       const auto frame = static_cast<std::uint32_t>(i);
       if (pass == 0) {

@@ -25,6 +25,7 @@ TriangleMesh buildSceneMesh(const MapInput& input, const SceneMapBuilder& map,
     job.throwIfCancelled();
     job.reportProgress(0.9 * double(i) / double(n), "mesh: fusing frames");
     const auto cloud = input.worldFrame(i);
+    if (!cloud) continue;  // a gap in the capture
     volume.integrate(input.poses[i].translation, *cloud,
                      [&](std::size_t k) { return map.isStatic(cloud->xyz[k]); });
     ++fused;

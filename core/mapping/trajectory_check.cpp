@@ -69,13 +69,15 @@ TrajectoryCheckResult checkTrajectory(const MapInput& input, const TrajectoryChe
   for (std::size_t i = options.beginFrame; i < n; i += static_cast<std::size_t>(options.stride)) {
     job.throwIfCancelled();
     job.reportProgress(double(i) / double(n), "checking trajectory");
+    const auto worldFrame = input.worldFrame(i);
+    if (!worldFrame) continue;  // a gap in the capture: nothing to register
     FrameCheck fc;
     fc.frame = i;
     fc.frameId = input.poses[i].frameId;
     fc.time = input.poses[i].time;
     fc.given = input.sensorToWorld(i);
     // The scan in the sensor frame: the world points moved back by the given pose.
-    const PointCloud world = voxelDownsample(*input.worldFrame(i), options.scanVoxel);
+    const PointCloud world = voxelDownsample(*worldFrame, options.scanVoxel);
     const PointCloud scan = transformed(world, fc.given.inverse());
     fc.registered = fc.given;
     if (!result.frames.empty() && scan.size() >= 10) {

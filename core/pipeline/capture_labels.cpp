@@ -51,7 +51,7 @@ std::vector<points::HumanPointsFrame> performerPoints(const CaptureLabelsRequest
   points::SequenceSegmentationOptions options = r.segmentation;
   if (options.imuOffset.isZero()) options.imuOffset = pelvisOffset;  // trans + J0 = pelvis
   SubJobContext segmentJob(job, 0.1, 0.8);
-  const auto result = points::segmentSequence(*input.frames, guide, options, segmentJob);
+  const auto result = points::segmentSequence(input.framePaths(), guide, options, segmentJob);
   auto frames = result.asFileFrames();
   job.throwIfCancelled();
   points::writeHumanPoints(o.humanPoints, frames);
@@ -95,6 +95,7 @@ labels::Labels buildCaptureLabels(const CaptureLabelsRequest& r, JobContext& job
   mapping::MapInput input = mapping::openSequenceMapInput(r.sequence);  // frames <-> poses
   const Trajectory given = input.poses;
   o.lidarFrames = input.size();
+  if (!input.gaps.empty()) o.notes.push_back(input.gapText + ": those frames have no points");
   if (!r.refined.empty())
     o.refinedFrames = input.useRefinedPoses(mapping::refinedTrajectory(given, r.refined));
 
@@ -162,6 +163,9 @@ labels::Labels buildCaptureLabels(const CaptureLabelsRequest& r, JobContext& job
     const std::size_t i = std::size_t(f.frameId);
     if (!f.valid || labelIndex[i] < 0 || (f.indices.empty() && f.added.empty())) continue;
     const auto cloud = input.worldFrame(i);  // moved onto its refined pose
+    if (!cloud)
+      throw FormatError(pointsFile, "frame_id " + std::to_string(f.frameId) +
+                                        " has points but is a gap of the capture (no PCD file)");
     std::vector<Eigen::Vector3f> pts;
     pts.reserve(f.indices.size() + f.added.size());
     for (const std::uint32_t idx : f.indices) {

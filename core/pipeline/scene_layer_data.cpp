@@ -12,9 +12,11 @@
 #include "core/labels/labels.h"
 #include "core/mapping/scene_mesh.h"
 #include "core/npz/npz.h"
+#include "core/pipeline/ground_truth.h"
 #include "core/pipeline/npz_imu_motion.h"
 #include "core/pointcloud/scene_lod.h"
 #include "core/project/project_paths.h"
+#include "core/sequence/labels_timeline.h"
 #include "core/sequence/sequence.h"
 
 namespace s4d::pipeline {
@@ -40,6 +42,7 @@ std::vector<std::int64_t> lidarFrameIds(const Sequence& seq) {
 
 void readLabelParts(const Sequence& seq, const BodyModel& model, SceneLayerData& out) {
   const labels::Labels lab = labels::readLabels(seq.layout().labels);
+  requireLabelsOnTimeline(lab, seq.layout().labels.string(), seq.lidarTimeline());
   const std::vector<std::int64_t> ids = lidarFrameIds(seq);
   std::unordered_map<std::int64_t, int> rowOfId;
   for (std::size_t r = 0; r < lab.frameNum.size(); ++r)
@@ -81,12 +84,11 @@ void readLabelParts(const Sequence& seq, const BodyModel& model, SceneLayerData&
 }
 
 void readTruth(const Sequence& seq, const BodyModel& model, SceneLayerData& out) {
-  const auto npz = seq.layout().groundTruthDir / "smpl_gt.npz";
+  const auto npz = groundTruthFile(seq.layout().root);
   if (seq.layout().groundTruthDir.empty() || !std::filesystem::exists(npz)) return;
-  out.truth.motion = readGroundTruthMotion(npz);
-  const std::size_t n = std::min(out.truth.motion.poses.size(), seq.lidarFrameCount());
-  out.truth.row.assign(seq.lidarFrameCount(), -1);
-  for (std::size_t i = 0; i < n; ++i) out.truth.row[i] = static_cast<int>(i);
+  const GroundTruthMotion truth = readGroundTruth(npz);
+  out.truth.motion = truth.motion;
+  out.truth.row = truthRowsAt(truth, seq.lidarTimes(), seq.lidarTimeline().tolerance);
   out.truth.shaped = shapeBody(model, out.truth.motion.betas);
 }
 
@@ -111,29 +113,6 @@ std::filesystem::path sceneMeshFile(const SequenceLayout& layout) {
       found.push_back(e.path());
   std::sort(found.begin(), found.end());
   return found.empty() ? fs::path() : found.front();
-}
-
-SmplMotion readGroundTruthMotion(const std::filesystem::path& path) {
-  const NpzReader npz(path);
-  for (const char* key : {"poses", "trans", "betas"})
-    if (!npz.contains(key)) throw FormatError(path.string(), std::string("no array '") + key + "'");
-  const NpyArray poses = npz.read("poses"), trans = npz.read("trans"), betas = npz.read("betas");
-  poses.expectShape({-1, 72});
-  trans.expectShape({static_cast<std::int64_t>(poses.dim(0)), 3});
-  betas.expectShape({10});
-  poses.expectFinite();
-  trans.expectFinite();
-  betas.expectFinite();
-  SmplMotion m;
-  const std::vector<double> p = poses.toDoubles(), t = trans.toDoubles(), b = betas.toDoubles();
-  m.poses.resize(poses.dim(0));
-  m.trans.resize(poses.dim(0));
-  for (std::size_t k = 0; k < m.poses.size(); ++k) {
-    std::copy_n(p.begin() + 72 * k, 72, m.poses[k].begin());
-    m.trans[k] = Eigen::Vector3d(t[3 * k], t[3 * k + 1], t[3 * k + 2]);
-  }
-  std::copy_n(b.begin(), 10, m.betas.begin());
-  return m;
 }
 
 SceneLayerData loadSceneLayerData(const Sequence& seq, const SceneLayerDataOptions& options,

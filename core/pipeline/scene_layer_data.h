@@ -80,10 +80,6 @@ SceneLayerData loadSceneLayerData(const Sequence& sequence, const SceneLayerData
 // lidar_data/<seq>_mesh.ply, else the first lidar_data/*_mesh.ply; empty when there is none.
 std::filesystem::path sceneMeshFile(const SequenceLayout& layout);
 
-// Reads ground_truth/smpl_gt.npz (poses (N,72), trans (N,3), betas (10,)): FormatError naming
-// the file on missing arrays, wrong shapes or NaNs.
-SmplMotion readGroundTruthMotion(const std::filesystem::path& npz);
-
 struct BodyMeshes {
   int frame = -1;
   std::optional<VertexMatrix> imu, truth, fitted;

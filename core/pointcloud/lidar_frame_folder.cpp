@@ -113,6 +113,13 @@ LidarFrameFolder::LidarFrameFolder(const std::filesystem::path& dir,
   });
 }
 
+std::vector<std::filesystem::path> LidarFrameFolder::paths() const {
+  std::vector<std::filesystem::path> out;
+  out.reserve(frames_.size());
+  for (const auto& e : frames_) out.push_back(e.path);
+  return out;
+}
+
 std::size_t LidarFrameFolder::nearestIndex(double t) const {
   if (frames_.empty()) throw InvalidArgument("LiDAR frame folder " + dir_.string() + " is empty");
   const auto it = std::lower_bound(frames_.begin(), frames_.end(), t,

@@ -51,6 +51,7 @@ class LidarFrameFolder {
   const LidarFrameEntry& entry(std::size_t index) const { return frames_.at(index); }
   double time(std::size_t index) const { return frames_.at(index).time; }
   const std::vector<LidarFrameEntry>& entries() const { return frames_; }
+  std::vector<std::filesystem::path> paths() const;  // the entries' paths, in time order
   const std::vector<std::string>& skippedNames() const { return skipped_; }
 
   // Index of the frame whose time is nearest to t (the earlier one on a tie). Throws

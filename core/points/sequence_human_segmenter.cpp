@@ -4,7 +4,6 @@
 
 #include "core/base/error.h"
 #include "core/labels/labels.h"
-#include "core/pointcloud/lidar_frame_folder.h"
 #include "core/pointcloud/pcd.h"
 
 namespace s4d::points {
@@ -67,11 +66,12 @@ std::vector<HumanPointsFrame> SequenceSegmentation::asFileFrames() const {
   return out;
 }
 
-SequenceSegmentation segmentSequence(const LidarFrameFolder& folder, const SegmentationGuide& guide,
+SequenceSegmentation segmentSequence(const std::vector<std::filesystem::path>& framePaths,
+                                     const SegmentationGuide& guide,
                                      const SequenceSegmentationOptions& options, JobContext& job) {
   options.check();
   SequenceSegmentation out;
-  const auto count = static_cast<std::int64_t>(folder.size());
+  const auto count = static_cast<std::int64_t>(framePaths.size());
   const std::int64_t last =
       options.lastFrame < 0 ? count - 1 : std::min(options.lastFrame, count - 1);
   if (options.firstFrame > last) return out;
@@ -87,9 +87,14 @@ SequenceSegmentation segmentSequence(const LidarFrameFolder& folder, const Segme
   read.dropNaN = false;  // indices refer to the file's points, NaNs included
   for (std::int64_t i = options.firstFrame; i <= last; ++i) {
     job.throwIfCancelled();
+    const std::filesystem::path& path = framePaths[static_cast<std::size_t>(i)];
+    if (path.empty()) {  // a gap: the prediction carries on over it through the IMU
+      out.gaps.push_back(i);
+      continue;
+    }
     SegmentedFrame f;
     f.frameId = i;
-    f.pcd = folder.entry(static_cast<std::size_t>(i)).path.filename().string();
+    f.pcd = path.filename().string();
     const auto imu = at(guide.imuPosition, i);
     if (i == options.firstFrame && options.initialPosition) {
       f.predicted = *options.initialPosition;
@@ -107,7 +112,7 @@ SequenceSegmentation segmentSequence(const LidarFrameFolder& folder, const Segme
     if (f.source == PredictionSource::None) {
       f.segment.reason = "no prediction of the performer's position (no IMU motion)";
     } else {
-      const PcdReadResult pcd = readPcd(folder.entry(static_cast<std::size_t>(i)).path, read);
+      const PcdReadResult pcd = readPcd(path, read);
       f.framePoints = pcd.cloud.size();
       const auto sensor = options.rangeScaledTolerance ? at(guide.sensorPosition, i) : std::nullopt;
       f.segment = segmentHuman(pcd.cloud, f.predicted, options.frame, sensor);

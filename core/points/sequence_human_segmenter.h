@@ -1,6 +1,7 @@
 #pragma once
-// The performer's points in every LiDAR frame of a sequence. Frames are streamed from the
-// LidarFrameFolder one at a time (none is kept). The body is predicted in each frame from the
+// The performer's points in every LiDAR frame of a sequence. Frames are streamed from their
+// files one at a time (none is kept); a frame without a file (a gap in the capture) is skipped
+// and listed, and every other frame keeps its id. The body is predicted in each frame from the
 // previous valid segment's centroid, moved by the IMU motion since then (labels second_person
 // mocap_trans), so a lost performer is followed by the IMU; before the first valid segment from
 // the IMU alone (plus imuOffset).
@@ -16,8 +17,9 @@
 #include "core/points/human_points_io.h"
 #include "core/points/human_segmentation.h"
 
+#include <filesystem>
+
 namespace s4d {
-class LidarFrameFolder;
 namespace labels {
 struct Labels;
 }
@@ -25,7 +27,7 @@ struct Labels;
 
 namespace s4d::points {
 
-// Per LiDAR frame (index into the time-sorted PCD list): where the IMU puts the performer and
+// Per LiDAR frame (the capture's frame id, lidar_timeline.h): where the IMU puts the performer and
 // where the sensor is. Either may be missing for a frame.
 struct SegmentationGuide {
   std::vector<std::optional<Eigen::Vector3d>> imuPosition;  // mocap_trans (SMPL trans)
@@ -67,11 +69,14 @@ struct SequenceSegmentation {
   std::vector<SegmentedFrame> frames;
   std::size_t validFrames = 0;
   std::size_t totalIndices = 0;
+  std::vector<std::int64_t> gaps;  // frames of the range without a file (not in `frames`)
   std::vector<HumanPointsFrame> asFileFrames() const;  // for writeHumanPoints
 };
 
-// Throws InvalidArgument for bad options, FormatError for an unreadable frame, Cancelled.
-SequenceSegmentation segmentSequence(const LidarFrameFolder& frames, const SegmentationGuide& guide,
+// framePaths[i] is the PCD of LiDAR frame i, empty for a gap. Throws InvalidArgument for bad
+// options, FormatError for an unreadable frame, Cancelled.
+SequenceSegmentation segmentSequence(const std::vector<std::filesystem::path>& framePaths,
+                                     const SegmentationGuide& guide,
                                      const SequenceSegmentationOptions& options, JobContext& job);
 
 }  // namespace s4d::points

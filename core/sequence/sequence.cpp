@@ -1,6 +1,7 @@
 #include "core/sequence/sequence.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 #include <string_view>
 
@@ -27,12 +28,14 @@ std::shared_ptr<Sequence> Sequence::open(const fs::path& root, const SequenceOpe
   j.throwIfCancelled();
   j.reportProgress(0.3, "reading trajectory");
   seq->readTrajectory();
+  seq->pairLidar();
   if (options.summarizeStreams) {
     SubJobContext sub(j, 0.4, 1.0);
     seq->summarizeOthers(sub);
   }
   j.reportProgress(1.0, "opened");
-  log::info("opened sequence ", seq->layout_.root.string(), ": ", seq->lidarTimes_.size(), " LiDAR frames");
+  log::info("opened sequence ", seq->layout_.root.string(), ": ", seq->timeline_.size(),
+            " LiDAR frames", seq->timeline_.gaps.empty() ? "" : ", ", seq->timeline_.gapText());
   return seq;
 }
 
@@ -43,18 +46,14 @@ void Sequence::scanLidar() {
       LidarFrameFolderOptions o;
       o.cacheBytes = options_.frameCacheBytes;
       lidar_ = std::make_shared<LidarFrameFolder>(layout_.lidarFramesDir, o);
-      for (const auto& e : lidar_->entries()) lidarTimes_.push_back(e.time);
+      std::vector<double> times;
+      for (const auto& e : lidar_->entries()) times.push_back(e.time);
       if (!lidar_->skippedNames().empty())
         s.problems.push_back(std::to_string(lidar_->skippedNames().size()) +
                              " PCD files without a timestamp name were skipped (e.g. " +
                              lidar_->skippedNames().front() + ")");
-      if (lidarTimes_.empty()) s.problems.push_back("the folder holds no PCD frames");
-      for (std::size_t i = 1; i < lidarTimes_.size(); ++i)
-        if (lidarTimes_[i] == lidarTimes_[i - 1]) {
-          s.problems.push_back("duplicate frame time " + std::to_string(lidarTimes_[i]));
-          break;
-        }
-      setTimes(s, lidarTimes_);
+      if (times.empty()) s.problems.push_back("the folder holds no PCD frames");
+      setTimes(s, times);
     } catch (const Error& e) {
       s.problems.push_back(e.what());
     }
@@ -70,9 +69,14 @@ void Sequence::readTrajectory() {
       std::vector<double> t;
       for (const auto& p : trajectory_) t.push_back(p.time);
       setTimes(s, t);
-      if (!lidarTimes_.empty() && trajectory_.size() != lidarTimes_.size())
-        s.problems.push_back("trajectory has " + std::to_string(trajectory_.size()) + " poses for " +
-                             std::to_string(lidarTimes_.size()) + " LiDAR frames");
+      for (std::size_t i = 1; i < t.size(); ++i)
+        if (!(t[i] > t[i - 1])) {  // unusable as the frames' clock: the PCD names are used
+          s.problems.push_back("pose " + std::to_string(i) +
+                               " is not later than the one before (t=" + std::to_string(t[i]) +
+                               "); the trajectory is not used");
+          trajectory_.clear();
+          break;
+        }
     } catch (const Error& e) {
       s.problems.push_back(e.what());
     }
@@ -80,13 +84,45 @@ void Sequence::readTrajectory() {
   summaries_.push_back(std::move(s));
 }
 
+void Sequence::pairLidar() {
+  std::vector<double> fileTimes;
+  if (lidar_)
+    for (const auto& e : lidar_->entries()) fileTimes.push_back(e.time);
+  if (fileTimes.empty()) {  // no frames to pair: the trajectory alone is the clock
+    for (const auto& p : trajectory_) timeline_.times.push_back(p.time);
+    timeline_.fileOfSlot.assign(timeline_.times.size(), -1);
+    timeline_.period = medianFramePeriod(timeline_.times);
+    return;
+  }
+  timeline_ = pairLidarFrames(fileTimes, trajectory_);
+  StreamSummary& lidar = summaries_.front();
+  if (!timeline_.gaps.empty()) {
+    lidar.problems.push_back(timeline_.gapText() + " (no PCD file at that time)");
+    log::warning(layout_.lidarFramesDir.string(), ": ", timeline_.gapText());
+  }
+  for (const std::size_t i : timeline_.unmatchedFiles)
+    unmatchedNames_.push_back(lidar_->entry(i).path.filename().string());
+  if (!timeline_.unmatchedFiles.empty()) {
+    const std::string what =
+        std::to_string(timeline_.unmatchedFiles.size()) + " PCD files match no " +
+        (trajectory_.empty() ? "frame time (duplicates)" : "trajectory pose") +
+        " and are not used (e.g. " +
+        lidar_->entry(timeline_.unmatchedFiles.front()).path.filename().string() + ")";
+    lidar.problems.push_back(what);
+    log::warning(layout_.lidarFramesDir.string(), ": ", what);
+  }
+}
+
 void Sequence::summarizeOthers(JobContext& job) {
-  const std::pair<const char*, fs::path> files[] = {
-      {"scene_map", layout_.sceneMap},       {"video", layout_.video},
-      {"mocap_bvh", layout_.mocapBvh},       {"imu_npz", layout_.imuNpz},
-      {"labels", layout_.labels},            {"labels_mask", layout_.labelsMask},
-      {"dataset_params", layout_.datasetParams}, {"detections_coco", layout_.detectionsCoco},
-      {"detections_mot", layout_.detectionsMot}};
+  const std::pair<const char*, fs::path> files[] = {{"scene_map", layout_.sceneMap},
+                                                    {"video", layout_.video},
+                                                    {"mocap_bvh", layout_.mocapBvh},
+                                                    {"imu_npz", layout_.imuNpz},
+                                                    {"labels", layout_.labels},
+                                                    {"labels_mask", layout_.labelsMask},
+                                                    {"dataset_params", layout_.datasetParams},
+                                                    {"detections_coco", layout_.detectionsCoco},
+                                                    {"detections_mot", layout_.detectionsMot}};
   int done = 0;
   for (const auto& [name, path] : files) {
     job.throwIfCancelled();
@@ -97,16 +133,25 @@ void Sequence::summarizeOthers(JobContext& job) {
 }
 
 std::shared_ptr<const PointCloud> Sequence::lidarFrame(std::size_t index) const {
-  if (!lidar_ || index >= lidar_->size())
+  if (index >= timeline_.size())
     throw InvalidArgument("LiDAR frame " + std::to_string(index) + " out of range (" +
                           std::to_string(lidarFrameCount()) + " frames)");
-  return lidar_->frame(index);
+  if (!timeline_.hasFile(index)) {
+    char t[64];
+    std::snprintf(t, sizeof t, "%.3f", timeline_.times[index]);
+    throw FormatError(layout_.lidarFramesDir.string(), "LiDAR frame " + std::to_string(index) +
+                                                           " (t=" + t +
+                                                           ") is a gap: no PCD file at that time");
+  }
+  return lidar_->frame(std::size_t(timeline_.fileOfSlot[index]));
 }
 
 const fs::path& Sequence::lidarFramePath(std::size_t index) const {
-  if (!lidar_ || index >= lidar_->size())
+  static const fs::path none;
+  if (index >= timeline_.size())
     throw InvalidArgument("LiDAR frame " + std::to_string(index) + " out of range");
-  return lidar_->entry(index).path;
+  return timeline_.hasFile(index) ? lidar_->entry(std::size_t(timeline_.fileOfSlot[index])).path
+                                  : none;
 }
 
 std::string Sequence::summaryJson() const {
@@ -127,6 +172,8 @@ std::string Sequence::summaryJson() const {
     streams[s.name] = o;
   }
   j["streams"] = streams;
+  j["lidar_frames"] = timeline_.size();
+  j["lidar_gaps"] = timeline_.gaps;
   j["notes"] = layout_.notes;
   return j.dump(2);
 }

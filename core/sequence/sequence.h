@@ -11,6 +11,7 @@
 #include "core/base/job.h"
 #include "core/model/point_cloud.h"
 #include "core/model/pose.h"
+#include "core/sequence/lidar_timeline.h"
 #include "core/sequence/sequence_layout.h"
 #include "core/sequence/stream_summary.h"
 
@@ -39,11 +40,19 @@ class Sequence {
   const SequenceLayout& layout() const { return layout_; }
   const std::string& name() const { return layout_.name; }
 
-  // LiDAR frames ordered by the time in their names (the master clock).
-  std::size_t lidarFrameCount() const { return lidarTimes_.size(); }
-  const std::vector<double>& lidarTimes() const { return lidarTimes_; }
+  // The capture's LiDAR frames (the master clock), paired by time (lidar_timeline.h): one per
+  // trajectory pose, or per PCD with the frames of a gap put back. A frame whose PCD is
+  // missing is a gap: it keeps its index and time, and has no points.
+  std::size_t lidarFrameCount() const { return timeline_.size(); }
+  const std::vector<double>& lidarTimes() const { return timeline_.times; }
+  const LidarTimeline& lidarTimeline() const { return timeline_; }
+  bool hasLidarFrame(std::size_t index) const { return timeline_.hasFile(index); }
+  // Names of the PCD files no frame took (their time is no pose's, or repeats a file's).
+  const std::vector<std::string>& unmatchedLidarFiles() const { return unmatchedNames_; }
+  // The frame's PCD; an empty path for a gap. Throws InvalidArgument out of range.
   const std::filesystem::path& lidarFramePath(std::size_t index) const;
-  // Loads (or returns the cached) frame; throws FormatError for a bad file.
+  // Loads (or returns the cached) frame; throws FormatError for a bad file or a gap (naming
+  // the frame and its time), InvalidArgument out of range.
   std::shared_ptr<const PointCloud> lidarFrame(std::size_t index) const;
 
   const Trajectory& lidarTrajectory() const { return trajectory_; }
@@ -58,12 +67,14 @@ class Sequence {
   Sequence() = default;
   void scanLidar();
   void readTrajectory();
+  void pairLidar();
   void summarizeOthers(JobContext& job);
 
   SequenceLayout layout_;
   SequenceOpenOptions options_;
   std::shared_ptr<LidarFrameFolder> lidar_;  // null when the sequence has no frame folder
-  std::vector<double> lidarTimes_;
+  LidarTimeline timeline_;
+  std::vector<std::string> unmatchedNames_;
   Trajectory trajectory_;
   std::vector<StreamSummary> summaries_;
 };

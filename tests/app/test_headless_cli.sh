@@ -51,6 +51,48 @@ check segment-fifo 3 timeout 120 "$BIN" --headless segment "$TMP/fifo_seq" --out
 expect_text segment-fifo-named "$TMP/err.txt" "$frame: is a FIFO, not a regular file"
 check info-fifo 0 timeout 60 "$BIN" --headless info "$TMP/fifo_seq"
 
+# A LiDAR frame lost from the folder (or a folder in its place) is a gap: reported, and every
+# other frame keeps its pose, labels row and truth (paired by time, not by listing position).
+cp -r "$TMP/seq" "$TMP/gap_seq"
+frame=$(ls "$TMP/gap_seq/lidar_data/lidar_frames_rot" | sort | sed -n 41p)
+rm "$TMP/gap_seq/lidar_data/lidar_frames_rot/$frame"
+check segment-complete 0 "$BIN" --headless segment "$TMP/seq" --json --out "$TMP/complete_points.json"
+cp "$TMP/out.txt" "$TMP/complete.json"
+check segment-gap 0 "$BIN" --headless segment "$TMP/gap_seq" --json
+/usr/bin/python3 - "$TMP/out.txt" "$TMP/complete.json" <<'PY' && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL segment-gap-json"; cat "$TMP/out.txt"; }
+import json, sys
+d, whole = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert d["gaps"] == [40] and whole["gaps"] == [], (d["gaps"], whole["gaps"])
+assert d["frames"] == 99, d["frames"]
+# Positional pairing put every later frame's truth one frame off (precision fell to 0.12).
+assert d["truth"]["precision"] >= whole["truth"]["precision"] - 0.01, (d["truth"], whole["truth"])
+assert d["truth"]["recall"] >= whole["truth"]["recall"] - 0.02, (d["truth"], whole["truth"])
+PY
+/usr/bin/python3 - "$TMP/gap_seq" <<'PY' && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL segment-gap-file"; }
+import json, glob, sys
+d = json.load(open(glob.glob(sys.argv[1] + "/*_human_points.json")[0]))
+ids = [f["frame_id"] for f in (d["frames"] if isinstance(d, dict) else d)]
+assert 40 not in ids and ids[40] == 41 and len(ids) == 99, ids[35:45]
+PY
+check segment-gap-text 0 "$BIN" --headless segment "$TMP/gap_seq"
+expect_text segment-gap-reported "$TMP/out.txt" "capture has 1 gap: frame 40"
+check info-gap 0 "$BIN" --headless info "$TMP/gap_seq" --json
+/usr/bin/python3 - "$TMP/out.txt" <<'PY' && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL info-gap-json"; cat "$TMP/out.txt"; }
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["lidar_frames"] == 100 and d["lidar_gaps"] == [40], (d["lidar_frames"], d["lidar_gaps"])
+assert any("1 gap: frame 40" in p for p in d["streams"]["lidar"]["problems"]), d["streams"]["lidar"]
+PY
+mkdir "$TMP/gap_seq/lidar_data/lidar_frames_rot/$frame"
+check segment-gap-folder 0 "$BIN" --headless segment "$TMP/gap_seq"
+expect_text segment-gap-folder-reported "$TMP/out.txt" "capture has 1 gap: frame 40"
+check eval-gap 0 "$BIN" --headless eval "$TMP/gap_seq" --reference ground_truth --json
+# A PCD at a time no trajectory pose has cannot be placed: bad input, named.
+cp "$TMP/gap_seq/lidar_data/lidar_frames_rot/$(ls "$TMP/seq/lidar_data/lidar_frames_rot" | sort | sed -n 1p)" \
+   "$TMP/gap_seq/lidar_data/lidar_frames_rot/1000000000_000.pcd"
+check segment-unmatched 3 "$BIN" --headless segment "$TMP/gap_seq"
+expect_text segment-unmatched-named "$TMP/err.txt" "1000000000_000.pcd"
+
 # Labels that do not hold what they index are bad input (3) in every command, named.
 cp -r "$TMP/seq" "$TMP/nan_seq"
 /usr/bin/python3 - "$TMP/nan_seq" <<'PY'

@@ -221,41 +221,6 @@ class SceneLayersPlayheadTest : public QObject {
     QVERIFY(!panel->checkBox(SceneLayerIds::sceneMesh)->isEnabled());
     std::filesystem::remove(meshPath);
   }
-
-  void badGroundTruthIsAFormatErrorNamingTheFile() {
-    s4d::test::TempDir dir("gt");
-    const auto r = s4d::test::runPython(
-        "import numpy as np\n"
-        "np.savez('" +
-        (dir / "nan.npz").string() +
-        "', poses=np.full((3,72), np.nan), trans=np.zeros((3,3)), betas=np.zeros(10))\n"
-        "np.savez('" +
-        (dir / "shape.npz").string() +
-        "', poses=np.zeros((3,69)), trans=np.zeros((3,3)), betas=np.zeros(10))\n"
-        "np.savez('" +
-        (dir / "missing.npz").string() +
-        "', poses=np.zeros((3,72)), betas=np.zeros(10))\n"
-        "np.savez('" +
-        (dir / "good.npz").string() +
-        "', poses=np.arange(216.).reshape(3,72), trans=np.ones((3,3)), betas=np.arange(10.))\n");
-    QVERIFY2(r.exitCode == 0, r.output.c_str());
-    for (const char* name : {"nan.npz", "shape.npz", "missing.npz"}) {
-      try {
-        s4d::pipeline::readGroundTruthMotion(dir / name);
-        QFAIL(name);
-      } catch (const s4d::FormatError& e) {
-        QVERIFY2(std::string(e.what()).find(name) != std::string::npos, e.what());
-      }
-    }
-    const s4d::SmplMotion m = s4d::pipeline::readGroundTruthMotion(dir / "good.npz");
-    QCOMPARE(m.poses.size(), std::size_t(3));
-    QCOMPARE(m.poses[1][0], 72.0);
-    QCOMPARE(m.trans[2].z(), 1.0);
-    QCOMPARE(m.betas[9], 9.0);
-    std::filesystem::resize_file(dir / "good.npz", 300);  // truncated
-    QVERIFY_THROWS_EXCEPTION(s4d::FormatError,
-                             s4d::pipeline::readGroundTruthMotion(dir / "good.npz"));
-  }
 };
 
 int main(int argc, char** argv) {

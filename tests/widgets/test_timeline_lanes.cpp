@@ -80,6 +80,23 @@ class TimelineLanesTest : public QObject {
     plots.grab();
   }
 
+  // A LiDAR frame without a PCD file is a gap: no tick on the LiDAR lane, a mark at its time
+  // on the gaps lane, and the frames after it keep their times.
+  void lidarGapsGetTheirOwnLane() {
+    app::LaneInputs in;
+    in.lidarTimes = {100.0, 100.05, 100.1, 100.15, 100.2};
+    in.lidarGaps = {1, 3};
+    const auto lanes = app::buildTimelineLanes(in);
+    QCOMPARE(lanes[0].id, QString("lidar"));
+    QCOMPARE(lanes[0].instants, (std::vector<double>{100.0, 100.1, 100.2}));
+    QCOMPARE(lanes[1].id, QString("lidar.gaps"));
+    QCOMPARE(lanes[1].instants, (std::vector<double>{100.05, 100.15}));
+    in.lidarGaps.clear();
+    const auto complete = app::buildTimelineLanes(in);
+    QCOMPARE(complete[0].instants.size(), std::size_t(5));
+    QVERIFY(complete[1].id != QString("lidar.gaps"));
+  }
+
   void laneBuilderPlacesStreamsByTheirClocks() {
     app::LaneInputs in;
     in.lidarTimes = {100.0, 100.05, 100.1};

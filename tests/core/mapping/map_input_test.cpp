@@ -114,6 +114,29 @@ TEST(MapInput, RefinedPoseMovesItsFramePoints) {
   EXPECT_THROW(in.useRefinedPoses(refined), InvalidArgument);
 }
 
+// A frame file lost from the folder is a gap: its pose stays, the later frames keep theirs.
+TEST(MapInput, AMissingFrameIsAGapNotAShift) {
+  s4d::test::TempDir dir("map_input");
+  const fs::path seq = smallSequence(dir, 5);
+  std::vector<fs::path> pcds;
+  for (const auto& e : fs::directory_iterator(seq / "lidar_data" / "lidar_frames_rot"))
+    pcds.push_back(e.path());
+  std::sort(pcds.begin(), pcds.end());
+  const auto lastBefore = openSequenceMapInput(seq).worldFrame(4);
+  fs::remove(pcds[2]);
+  const MapInput in = openSequenceMapInput(seq);
+  ASSERT_EQ(in.size(), 5u);
+  EXPECT_EQ(in.gaps, std::vector<std::size_t>{2});
+  EXPECT_FALSE(in.hasFrame(2));
+  EXPECT_EQ(in.worldFrame(2), nullptr);
+  EXPECT_TRUE(in.framePaths()[2].empty());
+  EXPECT_EQ(in.framePaths()[3], pcds[3]);
+  EXPECT_EQ(in.worldFrame(4)->xyz, lastBefore->xyz);
+  EXPECT_NE(in.gapText.find("frame 2"), std::string::npos);
+  NullJobContext job;
+  EXPECT_EQ(buildSceneMap(in, SceneMapOptions{}, job).stats.framesUsed, 4u);
+}
+
 TEST(MapInput, MissingTrajectoryNamesTheFile) {
   s4d::test::TempDir dir("map_input");
   const fs::path seq = smallSequence(dir, 4);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cached_capture.h"
 #include "core/base/error.h"
 #include "core/base/file_util.h"
 #include "core/labels/labels.h"
@@ -17,7 +18,6 @@
 #include "core/points/human_points_metrics.h"
 #include "core/synth/generator.h"
 #include "core/synth/synth_options.h"
-#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::points {
@@ -40,7 +40,7 @@ Capture segmentCapture(const synth::SynthOptions& o, const fs::path& dir) {
   const LidarFrameFolder folder(dir / "lidar_data" / "lidar_frames_rot");
   const labels::Labels L = labels::readLabels(dir / (o.sequenceName + "_labels.pkl"));
   const auto start = std::chrono::steady_clock::now();
-  c.result = segmentSequence(folder, guideFromLabels(L, folder.size()), {}, job);
+  c.result = segmentSequence(folder.paths(), guideFromLabels(L, folder.size()), {}, job);
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   c.truth = readHumanPoints(dir / "ground_truth" / "human_points.json");
   c.score = scoreHumanPoints(c.result.asFileFrames(), c.truth);
@@ -144,11 +144,32 @@ TEST_F(GeneratedSequence, PythonReadsTheFile) {
                           " " + std::to_string(valid) + "\n");
 }
 
+// A frame without a file (a gap) is left out and listed; every other frame keeps its id and
+// its truth, so the score does not move.
+TEST_F(GeneratedSequence, AGapLeavesTheOtherFramesAligned) {
+  const LidarFrameFolder folder(capture_->dir / "lidar_data" / "lidar_frames_rot");
+  const labels::Labels L = labels::readLabels(
+      capture_->dir / (synth::lightSynthOptions(6).sequenceName + "_labels.pkl"));
+  std::vector<fs::path> paths = folder.paths();
+  const std::size_t hole = paths.size() / 2;
+  paths[hole].clear();
+  NullJobContext job;
+  const SequenceSegmentation r = segmentSequence(paths, guideFromLabels(L, paths.size()), {}, job);
+  ASSERT_EQ(r.gaps, std::vector<std::int64_t>{std::int64_t(hole)});
+  ASSERT_EQ(r.frames.size(), paths.size() - 1);
+  EXPECT_EQ(r.frames[hole - 1].frameId, std::int64_t(hole - 1));
+  EXPECT_EQ(r.frames[hole].frameId, std::int64_t(hole + 1));
+  EXPECT_EQ(r.frames[hole].pcd, folder.entry(hole + 1).path.filename().string());
+  const HumanPointsScore s = scoreHumanPoints(r.asFileFrames(), capture_->truth);
+  EXPECT_GT(s.precision, capture_->score.precision - 0.01);
+  EXPECT_GT(s.recall, capture_->score.recall - 0.01);
+}
+
 TEST_F(GeneratedSequence, CancelStopsTheRun) {
   const LidarFrameFolder folder(capture_->dir / "lidar_data" / "lidar_frames_rot");
   CancellableJobContext job;
   job.cancel();
-  EXPECT_THROW(segmentSequence(folder, {}, {}, job), Cancelled);
+  EXPECT_THROW(segmentSequence(folder.paths(), {}, {}, job), Cancelled);
 }
 
 TEST_F(GeneratedSequence, WithoutImuOnlyAnInitialPositionStartsTheTrack) {
@@ -156,13 +177,13 @@ TEST_F(GeneratedSequence, WithoutImuOnlyAnInitialPositionStartsTheTrack) {
   NullJobContext job;
   SequenceSegmentationOptions o;
   o.lastFrame = 9;
-  const SequenceSegmentation none = segmentSequence(folder, {}, o, job);
+  const SequenceSegmentation none = segmentSequence(folder.paths(), {}, o, job);
   ASSERT_EQ(none.frames.size(), 10u);
   EXPECT_EQ(none.validFrames, 0u);
   EXPECT_NE(none.frames[0].segment.reason.find("no prediction"), std::string::npos);
   // Started at the true centroid of frame 0, the track holds without IMU or sensor positions.
   o.initialPosition = capture_->result.frames[0].segment.centroid;
-  const SequenceSegmentation held = segmentSequence(folder, {}, o, job);
+  const SequenceSegmentation held = segmentSequence(folder.paths(), {}, o, job);
   EXPECT_EQ(held.frames[0].source, PredictionSource::Initial);
   EXPECT_EQ(held.frames[5].source, PredictionSource::Tracked);
   EXPECT_GE(held.validFrames, 8u);
