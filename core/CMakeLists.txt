@@ -2,7 +2,7 @@
 # Order follows the dependency rule: a module depends only on modules above it.
 configure_file(${CMAKE_SOURCE_DIR}/core/base/version.h.in ${CMAKE_BINARY_DIR}/generated/core/base/version.h)
 
-s4d_core_module(base DEPENDS Threads::Threads)
+s4d_core_module(base DEPENDS Threads::Threads nlohmann_json::nlohmann_json)
 s4d_core_module(model DEPENDS s4d_base Eigen3::Eigen)
 s4d_core_module(pickle DEPENDS s4d_base)                      # Python pickle subset
 s4d_core_module(npz DEPENDS s4d_base ZLIB::ZLIB)              # numpy .npy/.npz

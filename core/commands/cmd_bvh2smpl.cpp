@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/body/body_model.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -79,7 +80,7 @@ int runBvh2Smpl(CommandContext& ctx) {
                         {"z_up", options.yUpToZUp},
                         {"mapped_joints", mapped},
                         {"joint_map", joints}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << bvhPath.string() << ": " << r.map.family << " skeleton, " << mapped

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/calib/intrinsics_calibration.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -107,7 +108,7 @@ int runCalibrateIntrinsics(CommandContext& ctx) {
         calib::calibrateFromVideo(args.get("video"), static_cast<int>(stride), options, ctx.job);
   }
   if (args.has("json"))
-    ctx.out << toJson(result).dump(2) << "\n";
+    ctx.out << jsonText(toJson(result), 2) << "\n";
   else
     printText(ctx.out, result);
   return kExitOk;

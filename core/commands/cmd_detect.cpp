@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -159,7 +160,7 @@ int runDetect(CommandContext& ctx) {
                         {"frames_per_second", result.framesPerSecond()}};
     if (performer) j["truth"]["performer"] = scoreJson(*performer);
     if (people) j["truth"]["people"] = scoreJson(*people);
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << videoPath.string() << ": " << result.detections.size() << " boxes on "

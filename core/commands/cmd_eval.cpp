@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/body/procedural_body.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -83,7 +84,7 @@ int runEval(CommandContext& ctx) {
     j["sequence"] = layout.name;
     j["estimate"] = estimate.source;
     j["reference"] = reference.source;
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << estimate.source << " vs " << reference.source << ": " << r.frameIds.size()

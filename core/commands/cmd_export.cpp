@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -52,7 +53,7 @@ int runExport(CommandContext& ctx) {
     nlohmann::json j = {
         {"out", out.string()}, {"files", nlohmann::json::array()}, {"notes", r.notes}};
     for (const auto& f : r.files) j["files"].push_back(f.filename().string());
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   for (const auto& f : r.files) ctx.out << "wrote " << f.string() << "\n";

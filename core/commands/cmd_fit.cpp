@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/calib/stored_calibration.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -250,7 +251,7 @@ int run(CommandContext& ctx) {
     ctx.err << "warning: " << failedSegments << " of " << segments.size()
             << " segment(s) failed; they keep the IMU motion and cannot be accepted\n";
   if (args.has("json")) {
-    ctx.out << report.dump(2) << "\n";
+    ctx.out << jsonText(report, 2) << "\n";
     return kExitOk;
   }
   ctx.out << seq.string() << ": " << method << " fit of frames " << range.first << ".."

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -109,7 +110,7 @@ int run(CommandContext& ctx) {
     report["fits"].push_back(summaryJson(s, currentInput));
 
   if (args.has("json")) {
-    ctx.out << report.dump(2) << "\n";
+    ctx.out << jsonText(report, 2) << "\n";
     return kExitOk;
   }
   if (report.contains("changed")) {

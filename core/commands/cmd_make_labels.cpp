@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -72,7 +73,7 @@ int runMakeLabels(CommandContext& ctx) {
                         {"segmented", o.segmented},
                         {"human_points", o.humanPoints.string()},
                         {"notes", o.notes}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << "labels: " << o.labelledFrames << " of " << o.lidarFrames

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -110,7 +111,7 @@ int runMap(CommandContext& ctx) {
                    {"faces", meshStats.faces},
                    {"volume_voxels", meshStats.volumeVoxels},
                    {"seconds", meshStats.seconds}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << "scene map: " << map.points << " points from " << s.framesUsed << " frames ("

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -51,7 +52,7 @@ int runMotEval(CommandContext& ctx) {
                         {"idfp", m.idfp},
                         {"idfn", m.idfn},
                         {"iou_threshold", options.iouThreshold}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << "IDF1 " << m.idf1 << "  IDP " << m.idp << "  IDR " << m.idr << "  Rcll " << m.recall

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/calib/pnp_solver.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -89,7 +90,7 @@ int runPnp(CommandContext& ctx) {
                                 {"error_px", std::isfinite(res.errorPx) ? res.errorPx : -1.0},
                                 {"outlier", res.outlier}});
     }
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   char buf[256];

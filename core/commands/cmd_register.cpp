@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -69,7 +70,7 @@ int runRegister(CommandContext& ctx) {
                         {"source_points", r.sourcePoints},
                         {"target_points", r.targetPoints},
                         {"seconds", r.seconds}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << std::setprecision(9);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
+#include "core/base/json_text.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
 #include "core/commands/trajectory_eval_cli.h"
@@ -63,7 +64,7 @@ int runRpe(CommandContext& ctx) {
     j["reference_poses"] = p.referencePoses;
     j["estimate_poses"] = p.estimatePoses;
     j["matched_poses"] = p.reference.size();
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << "Compared " << r.pairs.size() << " relative pose pairs of " << p.reference.size()

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -178,7 +179,7 @@ int runSegment(CommandContext& ctx) {
                     {"false_negatives", score->falseNegatives},
                     {"worst_frames", w}};
     }
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << layout.name << ": " << result.frames.size() << " frames, " << result.validFrames

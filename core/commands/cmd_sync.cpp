@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/base/error.h"
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -191,7 +192,7 @@ int runSync(CommandContext& ctx) {
       j["project"] = {{"file", store->file().string()},
                       {"stored_peaks", stored.peaks},
                       {"stored_clocks", stored.clocks}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
   } else {
     char buf[64];
     ctx.out << "lidar peaks:";

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -44,7 +45,11 @@ int runSynth(CommandContext& ctx) {
   if (args.has("video")) parseSize(args.get("video"), o.videoWidth, o.videoHeight);
   o.fps = args.getDouble("fps", o.fps);
   o.threads = static_cast<int>(args.getInt("threads", o.threads));
-  o.check();
+  try {
+    o.check();
+  } catch (const InvalidArgument& e) {
+    throw UsageError(e.what());
+  }
   const synth::SynthSummary s = synth::generateCapture(o, out, ctx.job);
   if (args.has("json")) {
     nlohmann::json j = {{"sequence_dir", s.sequenceDir.string()},
@@ -57,7 +62,7 @@ int runSynth(CommandContext& ctx) {
                         {"bytes_on_disk", s.bytesOnDisk},
                         {"lidar_start_time", s.lidarStartTime},
                         {"video_encoder", s.videoEncoder}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
   } else {
     ctx.out << "wrote " << s.sequenceDir.string() << ": " << s.lidarFrames << " LiDAR frames ("
             << s.lidarPoints << " points, " << s.humanPoints << " on the performer), "

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -118,7 +119,7 @@ int runTrack(CommandContext& ctx) {
                     {"performer_switches_left", truth->performerSwitchesLeft}};
     }
     if (args.has("out")) j["out"] = args.get("out");
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << used << ": " << dets.size() << " detections -> " << result.trackCount << " tracks ("

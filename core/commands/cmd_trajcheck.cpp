@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
 #include "core/commands/command.h"
@@ -72,7 +73,7 @@ int runAccept(CommandContext& ctx, const ArgParser& args) {
                         {"accepted", r.accepted},
                         {"already_accepted", r.alreadyAccepted}};
     if (!written.empty()) j["trajectory_out"] = written;
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << r.accepted << " refined poses accepted in frames " << range.first << "-"
@@ -133,7 +134,7 @@ int runTrajcheck(CommandContext& ctx) {
                         {"rotation_threshold_deg", options.rotationThresholdDeg},
                         {"seconds", result.seconds},
                         {"frames", frames}};
-    ctx.out << j.dump(2) << "\n";
+    ctx.out << jsonText(j, 2) << "\n";
     return kExitOk;
   }
   ctx.out << result.frames.size() << " frames checked, " << result.flaggedCount() << " flagged\n";

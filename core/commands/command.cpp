@@ -1,7 +1,9 @@
 #include "core/commands/command.h"
 
+#include <filesystem>
 #include <ostream>
 
+#include "core/base/json_text.h"
 #include "core/base/log.h"
 #include "core/commands/args.h"
 
@@ -22,7 +24,9 @@ void registerCommand(CommandInfo info) {
   registry().push_back(std::move(info));
 }
 
-const std::vector<CommandInfo>& commands() { return registry(); }
+const std::vector<CommandInfo>& commands() {
+  return registry();
+}
 
 const CommandInfo* findCommand(std::string_view name) {
   for (const auto& c : registry())
@@ -43,8 +47,15 @@ int runCommand(const CommandInfo& command, CommandContext& context) {
     context.err << "cancelled\n";
     return kExitCancelled;
   } catch (const InvalidArgument& e) {
+    // The commands turn bad options into UsageError; what reaches here came from the data
+    // (a value a computation refuses), so it is bad input.
     context.err << "error: " << e.what() << "\n";
-    return kExitUsage;
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be made or written ("cannot create directories: Not
+    // a directory [out/x]"); the message names the path.
+    context.err << "error: " << escapeInvalidUtf8(e.what()) << "\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     context.err << "internal error: " << e.what() << "\n";
     log::error("command ", command.name, " failed: ", e.what());

@@ -41,8 +41,9 @@ const CommandInfo* findCommand(std::string_view name);
 void registerBuiltinCommands();
 
 // Runs one command with the error policy: UsageError -> usage text and kExitUsage,
-// FormatError -> message and kExitBadInput, Cancelled -> kExitCancelled, other
-// exceptions -> kExitInternalError.
+// FormatError, InvalidArgument (a value from the data refused) and filesystem errors (an
+// output path that cannot be made) -> message and kExitBadInput, Cancelled -> kExitCancelled,
+// other exceptions -> kExitInternalError.
 int runCommand(const CommandInfo& command, CommandContext& context);
 
 }  // namespace s4d::cli

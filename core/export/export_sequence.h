@@ -41,8 +41,17 @@ struct ExportResult {
   std::vector<std::string> notes;            // parts skipped and why
 };
 
-// Throws FormatError naming the folder when it exists, is not empty and !force (or is not a
-// folder), FormatError for bad inputs, Cancelled on cancel.
+// The names of the files an export of sequence `name` may write for `parts` (in the folder).
+std::vector<std::string> exportFileNames(const std::string& name, const ExportParts& parts);
+
+// Kept in the output folder while an export runs, with the files it may write; removed when
+// it finishes. A folder holding it is an interrupted export, which the next export replaces
+// (its files and the marker go) without --force.
+inline constexpr const char* kExportIncompleteMarker = ".s4d-export-incomplete";
+
+// The inputs are read before the folder is made (bad input leaves none). Throws FormatError
+// naming the folder when it exists, is not empty (apart from an interrupted export) and
+// !force (or is not a folder), FormatError for bad inputs, Cancelled on cancel.
 ExportResult exportSequence(const std::filesystem::path& sequenceDir,
                             const std::filesystem::path& outDir, const ExportParts& parts,
                             const ExportOptions& options, JobContext& job);

@@ -1,4 +1,5 @@
 #include "core/export/report_export.h"
+#include "core/base/json_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -143,7 +144,7 @@ std::vector<std::filesystem::path> exportReport(const ReportInputs& report,
   const std::string name = report.inputs->sequence->name();
   const nlohmann::json summary = summaryJson(report);
   const auto json = dir / (name + "_report.json"), html = dir / (name + "_report.html");
-  writeFileAtomic(json, summary.dump(2) + "\n");
+  writeFileAtomic(json, jsonText(summary, 2) + "\n");
   writeFileAtomic(html, htmlPage(report, summary));
   return {json, html};
 }

@@ -1,4 +1,5 @@
 #include "core/points/human_points_io.h"
+#include "core/base/json_text.h"
 
 #include <cmath>
 
@@ -97,7 +98,7 @@ void writeHumanPoints(const std::filesystem::path& path,
     }
     j.push_back(std::move(e));
   }
-  writeFileAtomic(path, j.dump() + "\n");
+  writeFileAtomic(path, jsonText(j) + "\n");
 }
 
 }  // namespace s4d::points

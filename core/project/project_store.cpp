@@ -56,9 +56,22 @@ fs::path ProjectStore::defaultPath(const fs::path& sequenceDir) {
 ProjectStore::ProjectStore(const fs::path& file, const ProjectOpenOptions& options)
     : file_(prepareLocation(file, options)), lock_(file_) {
   std::error_code ec;
-  const bool existed = fs::exists(file_, ec) && fs::file_size(file_, ec) > 0;
-  db_ = std::make_unique<sql::Database>(file_, /*create=*/true);
-  openOrCreate(options, existed);
+  const bool present = fs::exists(file_, ec);
+  const bool existed = present && fs::file_size(file_, ec) > 0;
+  try {
+    db_ = std::make_unique<sql::Database>(file_, /*create=*/true);
+    openOrCreate(options, existed);
+  } catch (...) {
+    // Nothing half-made: a project this call created but could not write (a full disk, a
+    // read-only folder) is removed with its journal and lock, so no 0-byte project stays.
+    if (!present) {
+      db_.reset();
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+        fs::remove(fs::path(file_.string() + suffix), ec);
+      fs::remove(ProjectLock::lockFileFor(file_), ec);
+    }
+    throw;
+  }
 }
 
 ProjectStore::~ProjectStore() = default;

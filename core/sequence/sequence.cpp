@@ -1,4 +1,5 @@
 #include "core/sequence/sequence.h"
+#include "core/base/json_text.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -175,7 +176,7 @@ std::string Sequence::summaryJson() const {
   j["lidar_frames"] = timeline_.size();
   j["lidar_gaps"] = timeline_.gaps;
   j["notes"] = layout_.notes;
-  return j.dump(2);
+  return jsonText(j, 2);
 }
 
 std::string Sequence::summaryText() const {

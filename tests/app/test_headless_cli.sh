@@ -108,5 +108,22 @@ expect_text eval-nan-named "$TMP/err.txt" "_labels.pkl: second_person.pose: row 
 check export-nan-labels 3 "$BIN" --headless export "$TMP/nan_seq" --out "$TMP/nan_out" --what labels,report
 check fit-nan-labels 3 "$BIN" --headless fit "$TMP/nan_seq"
 
+# Paths are bytes: a folder name that is not UTF-8 works in every output, escaped in JSON.
+latin=$(printf 'seq_\xe9t\xe9')
+cp -r "$TMP/seq" "$TMP/$latin"
+check export-latin1 0 "$BIN" --headless export "$TMP/$latin" --out "$TMP/out_$latin" --what labels,report --json
+/usr/bin/python3 - "$TMP/out.txt" "$TMP/out_$latin" <<'PY' && pass=$((pass+1)) || { fail=$((fail+1)); echo "FAIL export-latin1-json"; cat "$TMP/out.txt"; }
+import glob, json, os, sys
+d = json.load(open(sys.argv[1]))
+assert "seq_\\xE9t\\xE9_report.json" in d["files"], d["files"]
+reports = glob.glob(os.fsencode(sys.argv[2]) + b"/*_report.json")
+assert len(reports) == 1, reports
+assert json.load(open(reports[0]))["sequence"] == "seq_\\xE9t\\xE9"
+PY
+check info-latin1 0 "$BIN" --headless info "$TMP/$latin" --json
+# An output path that cannot be made is bad input (3) naming it, not an internal error (1).
+check export-out-under-file 3 "$BIN" --headless export "$TMP/seq" --out "$TMP/seq/dataset_params.json/x" --what labels
+expect_text export-out-under-file-named "$TMP/err.txt" "dataset_params.json/x"
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -424,7 +424,66 @@ TEST(ExportSequence, CancelLeavesNoHalfVideo) {
       exportSequence(test::generatedSequence(), dir / "out", ExportParts::parse("video"), {}, job),
       Cancelled);
   for (const auto& e : std::filesystem::directory_iterator(dir / "out"))
-    ADD_FAILURE() << "left behind: " << e.path();
+    if (e.path().filename() != kExportIncompleteMarker)
+      ADD_FAILURE() << "left behind: " << e.path();
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "out" / kExportIncompleteMarker));
+}
+
+// Cancels once progress passes `at` (a part boundary), as a kill would stop the export there.
+class CancelAt final : public JobContext {
+ public:
+  explicit CancelAt(double at) : at_(at) {}
+  void reportProgress(double fraction, std::string_view) override {
+    if (fraction > at_) cancelled_ = true;
+  }
+  bool isCancelled() const override { return cancelled_; }
+
+ private:
+  double at_;
+  bool cancelled_ = false;
+};
+
+// An interrupted export says so (a marker naming its finished files) and the next export
+// replaces it without --force; a bad input makes no folder at all.
+TEST(ExportSequence, AnInterruptedExportIsMarkedAndReplacedByTheNext) {
+  test::TempDir dir("exmarker");
+  const auto out = dir / "out";
+  CancelAt job(0.16);  // after the labels (0..0.15), in the trajectories
+  EXPECT_THROW(exportSequence(test::generatedSequence(), out,
+                              ExportParts::parse("labels,trajectories"), {}, job),
+               Cancelled);
+  const auto marker = out / kExportIncompleteMarker;
+  ASSERT_TRUE(std::filesystem::is_regular_file(marker));
+  const std::string text = readFileText(marker);
+  EXPECT_NE(text.find("has not finished"), std::string::npos) << text;
+  EXPECT_NE(text.find("seq001_synth_labels.pkl\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("seq001_synth_scanner_body.tum\n"), std::string::npos) << text;
+  ASSERT_TRUE(std::filesystem::exists(out / "seq001_synth_labels.pkl"));
+  const auto r = run(out, "tracks");  // no --force: the interrupted export is replaced
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  EXPECT_FALSE(std::filesystem::exists(out / "seq001_synth_labels.pkl"));
+  ASSERT_EQ(r.files.size(), 1u);
+  EXPECT_TRUE(std::filesystem::exists(r.files[0]));
+  // Somebody's own file beside an interrupted export is still not ours to remove.
+  writeFileAtomic(marker, "this export of x has not finished\nseq001_synth_tracks.txt\n");
+  writeFileAtomic(out / "notes.txt", "mine");
+  EXPECT_THROW(run(out, "tracks"), FormatError);
+  EXPECT_EQ(readFileText(out / "notes.txt"), "mine");
+  // Bad input: the folder is not made.
+  std::filesystem::create_directories(dir / "bad");
+  const auto bad = test::copySequence(dir / "bad");
+  std::filesystem::remove(bad / "seq001_synth_labels.pkl");
+  NullJobContext null;
+  EXPECT_THROW(exportSequence(bad, dir / "never", ExportParts::parse("tracks"), {}, null),
+               FormatError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "never"));
+  // The marker's list names every file a whole export writes (or a rerun would be refused).
+  const auto all = run(dir / "all", "all");
+  const auto names = exportFileNames("seq001_synth", ExportParts::parse("all"));
+  EXPECT_GE(all.files.size(), 7u);
+  for (const auto& f : all.files)
+    EXPECT_NE(std::find(names.begin(), names.end(), f.filename().string()), names.end()) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir / "all" / kExportIncompleteMarker));
 }
 
 }  // namespace

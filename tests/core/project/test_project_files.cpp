@@ -2,6 +2,7 @@
 // files are written by Python's sqlite3 module, as another tool (or an old build) would.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,8 +13,8 @@
 
 #include "core/base/error.h"
 #include "core/base/file_util.h"
-#include "core/project/project_paths.h"
 #include "core/project/migrations.h"
+#include "core/project/project_paths.h"
 #include "core/project/project_store.h"
 #include "core/project/undo_stack.h"
 #include "test_support.h"
@@ -35,6 +36,37 @@ void expectOpenFails(const fs::path& file, const std::string& expectedPart) {
 void runPythonOrFail(const std::string& script) {
   const auto r = test::runPython(script);
   ASSERT_EQ(r.exitCode, 0) << r.output;
+}
+
+// A project that cannot be written (here a file size limit stands in for a full disk) is not
+// left behind: no 0-byte project, no journal, no lock file.
+TEST(ProjectFiles, AProjectThatCannotBeWrittenIsNotCreated) {
+  test::TempDir dir("project_full");
+  const fs::path file = dir.path() / "new.s4dproj";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    signal(SIGXFSZ, SIG_IGN);      // writes past the limit fail with EFBIG instead of a signal
+    const rlimit limit{100, 100};  // the lock's pid fits; SQLite's first page does not
+    setrlimit(RLIMIT_FSIZE, &limit);
+    try {
+      ProjectStore store(file);
+    } catch (const Error&) {
+      _exit(0);
+    } catch (...) {
+      _exit(2);
+    }
+    _exit(1);  // created regardless: the limit did not bite
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << "opening did not fail with an Error";
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir.path())) left.push_back(e.path().filename());
+  EXPECT_TRUE(left.empty()) << left.front();
+  ProjectStore store(file);  // and without the limit it is made as usual
+  EXPECT_GT(fs::file_size(file), 0u);
 }
 
 TEST(ProjectFiles, SecondOpenerInTheSameProcessIsRefused) {
