@@ -5,31 +5,18 @@
 #include <climits>
 #include <cmath>
 #include <map>
-#include <nlohmann/json.hpp>
 
+#include "core/mapping/trajectory_review.h"
 #include "core/overlay/overlay_primitives.h"
-#include "core/project/annotation_kinds.h"
+#include "core/pipeline/fit_records.h"
 #include "core/project/project_store.h"
+#include "core/sync/sync_session.h"
 
 namespace s4d::app {
 namespace {
 
 QString tr(const char* text) {
   return QCoreApplication::translate("TimelineLanes", text);
-}
-
-nlohmann::json parse(const std::string& text) {
-  return nlohmann::json::parse(text, nullptr, false);
-}
-
-double number(const nlohmann::json& j, const char* key, double fallback) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
-
-QString text(const nlohmann::json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_string()
-             ? QString::fromStdString(j[key].get<std::string>())
-             : QString();
 }
 
 QColor segmentColour(const QString& state) {
@@ -91,42 +78,25 @@ ui::TimelineLane trackLane(const LaneInputs& in) {
 
 ProjectLaneData readProjectLaneData(ProjectStore& store, const pipeline::StreamClocks& clocks) {
   ProjectLaneData out;
-  for (const auto& e : store.list(annotation_kinds::kSyncPeak)) {
-    const auto j = parse(e.value);
-    const double t = number(j, "time", NAN);
-    const QString key = QString::fromStdString(e.key);
-    const QString stream = key.section('/', 0, 0);
-    if (!std::isfinite(t) || stream.isEmpty()) continue;
+  for (const sync::SyncPeak& p : sync::readStoredPeaks(store)) {
     // Peaks are stored on their stream's clock.
-    double master = t;
-    if (stream == "rgb" || stream == "video")
-      master = clocks.video.model.toMaster(t);
-    else if (stream == "mocap" || stream == "imu")
-      master = clocks.imu.model.toMaster(t);
-    out.peaks.push_back({stream, key, master});
+    double master = p.time;
+    if (p.stream == sync::PeakStream::Rgb)
+      master = clocks.video.model.toMaster(p.time);
+    else if (p.stream == sync::PeakStream::Mocap)
+      master = clocks.imu.model.toMaster(p.time);
+    out.peaks.push_back(
+        {QString(sync::streamName(p.stream)), QString::fromStdString(p.key), master});
   }
   std::sort(out.peaks.begin(), out.peaks.end(), [](const PeakMark& a, const PeakMark& b) {
     return a.stream != b.stream ? a.stream < b.stream : a.masterTime < b.masterTime;
   });
-  for (const auto& e : store.list(annotation_kinds::kSegment)) {
-    const auto j = parse(e.value);
-    SegmentMark s;
-    s.id = QString::fromStdString(e.key);
-    s.first = static_cast<int>(number(j, "first", -1));
-    s.last = static_cast<int>(number(j, "last", -1));
-    s.label = text(j, "label");
-    if (s.first < 0 || s.last < s.first) continue;
-    if (const auto r = store.get(annotation_kinds::kFitResult, e.key))
-      s.state = text(parse(*r), "state");
-    out.segments.push_back(s);
-  }
-  for (const auto& e : store.list(annotation_kinds::kReviewItem)) {
-    const auto j = parse(e.value);
-    const int f = static_cast<int>(number(j, "frame", -1));
-    if (f >= 0) out.reviewItems.push_back({f, text(j, "problem"), text(j, "state")});
-  }
-  std::sort(out.reviewItems.begin(), out.reviewItems.end(),
-            [](const ReviewMark& a, const ReviewMark& b) { return a.frame < b.frame; });
+  for (const pipeline::StoredSegment& s : pipeline::readStoredSegments(store))
+    out.segments.push_back({QString::fromStdString(s.key), QString::fromStdString(s.label), s.first,
+                            s.last, QString::fromStdString(s.state)});
+  for (const mapping::StoredReviewItem& r : mapping::readReviewItems(store))
+    out.reviewItems.push_back(
+        {r.frame, QString::fromStdString(r.problem), QString::fromStdString(r.state)});
   return out;
 }
 

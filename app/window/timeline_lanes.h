@@ -39,7 +39,9 @@ struct ProjectLaneData {
   std::vector<SegmentMark> segments;
   std::vector<ReviewMark> reviewItems;
 };
-// Reads sync.peak, fit.segment + fit.result and review.item; unreadable entries are skipped.
+// Through the typed readers of sync.peak (sync::readStoredPeaks), fit.segment + fit.result
+// (pipeline::readFitSummaries) and review.item (mapping::readReviewItems); unreadable entries
+// are skipped.
 ProjectLaneData readProjectLaneData(ProjectStore& store, const pipeline::StreamClocks& clocks);
 
 struct LaneInputs {

@@ -1,5 +1,6 @@
 #include "core/mapping/trajectory_review.h"
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -20,6 +21,25 @@ nlohmann::json poseJson(const Eigen::Isometry3d& t) {
 }
 
 }  // namespace
+
+std::vector<StoredReviewItem> readReviewItems(ProjectStore& store) {
+  std::vector<StoredReviewItem> items;
+  for (const AnnotationEntry& e : store.list(annotation_kinds::kReviewItem)) {
+    const auto j = nlohmann::json::parse(e.value, nullptr, false);
+    if (!j.is_object() || !j.contains("frame") || !j["frame"].is_number_integer()) continue;
+    StoredReviewItem item;
+    item.key = e.key;
+    item.frame = j["frame"].get<int>();
+    if (item.frame < 0) continue;
+    if (j.contains("problem") && j["problem"].is_string()) item.problem = j["problem"];
+    item.state =
+        j.contains("state") && j["state"].is_string() ? j["state"].get<std::string>() : "open";
+    items.push_back(std::move(item));
+  }
+  std::sort(items.begin(), items.end(),
+            [](const StoredReviewItem& a, const StoredReviewItem& b) { return a.frame < b.frame; });
+  return items;
+}
 
 std::string trajectoryReviewKey(std::size_t frame) {
   return "trajcheck/" + std::to_string(frame);

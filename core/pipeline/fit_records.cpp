@@ -192,6 +192,32 @@ FitDecision decideFitsCommand(ProjectStore& store, int first, int last, const st
   return d;
 }
 
+std::vector<StoredSegment> readStoredSegments(ProjectStore& store) {
+  std::vector<StoredSegment> out;
+  for (const AnnotationEntry& e : store.list(annotation_kinds::kSegment)) {
+    const json j = json::parse(e.value, nullptr, false);
+    if (!j.is_object() || !j.contains("first") || !j.contains("last") ||
+        !j["first"].is_number_integer() || !j["last"].is_number_integer())
+      continue;
+    StoredSegment s;
+    s.key = e.key;
+    s.first = j["first"].get<int>();
+    s.last = j["last"].get<int>();
+    if (s.first < 0 || s.last < s.first) continue;
+    if (j.contains("label") && j["label"].is_string()) s.label = j["label"];
+    if (const auto r = store.get(annotation_kinds::kFitResult, e.key)) {
+      const json v = json::parse(*r, nullptr, false);
+      s.state = v.is_object() && v.contains("state") && v["state"].is_string()
+                    ? v["state"].get<std::string>()
+                    : "pending";
+    }
+    out.push_back(std::move(s));
+  }
+  std::sort(out.begin(), out.end(),
+            [](const StoredSegment& a, const StoredSegment& b) { return a.first < b.first; });
+  return out;
+}
+
 std::vector<FitSummary> readFitSummaries(ProjectStore& store) {
   const std::string file = store.file().string();
   std::vector<FitSummary> out;

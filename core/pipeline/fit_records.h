@@ -85,6 +85,14 @@ struct FitSummary {
 };
 // Sorted by first frame. Throws FormatError naming the project file for malformed values.
 std::vector<FitSummary> readFitSummaries(ProjectStore& store);
+
+// A stored fit.segment with its fit's state ("" when it has no fit.result yet).
+struct StoredSegment {
+  std::string key, label, state;
+  int first = 0, last = -1;  // LiDAR frames (labels rows), inclusive
+};
+// Every readable fit.segment (first <= last), by first frame; unreadable ones are skipped.
+std::vector<StoredSegment> readStoredSegments(ProjectStore& store);
 // The losses' JSON as fit.result and the fit command's report write them.
 nlohmann::json lossTermsJson(const fit::LossTerms& losses);
 // The stored motion of one key (nullopt when absent).

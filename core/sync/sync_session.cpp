@@ -91,9 +91,9 @@ SyncSession::SyncSession(ProjectStore& store, Push push) : store_(store), push_(
 
 SyncSession::~SyncSession() = default;
 
-void SyncSession::reload() {
-  peaks_.clear();
-  for (const AnnotationEntry& e : store_.list(annotation_kinds::kSyncPeak)) {
+std::vector<SyncPeak> readStoredPeaks(ProjectStore& store) {
+  std::vector<SyncPeak> peaks;
+  for (const AnnotationEntry& e : store.list(annotation_kinds::kSyncPeak)) {
     const auto slash = e.key.find('/');
     const auto stream = parseStream(e.key.substr(0, slash));
     if (slash == std::string::npos || !stream) continue;
@@ -104,11 +104,16 @@ void SyncSession::reload() {
     p.key = e.key;
     p.time = j["time"].get<double>();
     if (j.contains("source") && j["source"].is_string()) p.source = j["source"].get<std::string>();
-    if (std::isfinite(p.time)) peaks_.push_back(std::move(p));
+    if (std::isfinite(p.time)) peaks.push_back(std::move(p));
   }
-  std::sort(peaks_.begin(), peaks_.end(), [](const SyncPeak& a, const SyncPeak& b) {
+  std::sort(peaks.begin(), peaks.end(), [](const SyncPeak& a, const SyncPeak& b) {
     return a.stream != b.stream ? a.stream < b.stream : a.time < b.time;
   });
+  return peaks;
+}
+
+void SyncSession::reload() {
+  peaks_ = readStoredPeaks(store_);
 }
 
 std::vector<SyncPeak> SyncSession::peaksOf(PeakStream stream) const {

@@ -40,6 +40,10 @@ struct SyncPeak {
   double score = 1;             // suggestions: the detector's 0..1 score
 };
 
+// The project's stored peaks (sync.peak), by stream then time; unreadable entries (a key
+// without a known stream, a value without a finite time) are skipped.
+std::vector<SyncPeak> readStoredPeaks(ProjectStore& store);
+
 // The fit of one stream (rgb or mocap) against the LiDAR peaks.
 struct StreamFit {
   PeakStream stream = PeakStream::Rgb;

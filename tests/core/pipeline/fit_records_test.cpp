@@ -89,6 +89,27 @@ TEST(FitRecords, ARangeDecisionSkipsFailedFitsAndIsOneUndoStep) {
   EXPECT_THROW(decideFitsCommand(store, 0, 29, "done"), InvalidArgument);
 }
 
+// The timeline's segments lane reads them: a segment with its fit's state, a segment not
+// fitted yet (state ""), and unreadable values skipped.
+TEST(FitRecords, StoredSegmentsCarryTheirFitsState) {
+  test::TempDir dir("segments");
+  ProjectStore store(dir / "p.s4dproj");
+  storeSegments(store, {segment(40, 59), segment(0, 19, "non-finite residual")}, 60);
+  store.put("fit.segment", "manual", R"({"first": 20, "last": 30, "label": "walk"})");
+  store.put("fit.segment", "backwards", R"({"first": 9, "last": 3})");
+  store.put("fit.segment", "text", R"({"first": "a", "last": 3})");
+  const auto s = readStoredSegments(store);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[0].first, 0);
+  EXPECT_EQ(s[0].state, "failed");
+  EXPECT_EQ(s[1].key, "manual");
+  EXPECT_EQ(s[1].label, "walk");
+  EXPECT_EQ(s[1].state, "");
+  EXPECT_EQ(s[2].last, 59);
+  EXPECT_EQ(s[2].state, "pending");
+  EXPECT_EQ(s[2].label, "joint fit");
+}
+
 TEST(FitRun, RefusesARangeOutsideTheInputAndAnUnknownMethod) {
   const fit::FitInput in = inputOf(10);
   NullJobContext job;
