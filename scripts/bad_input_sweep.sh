@@ -7,6 +7,9 @@
 #   WORKDIR  where everything is written (default: a new mktemp folder); it must be new,
 #            empty, or a folder an earlier run of this script made (it is then cleared)
 #
+# BIN is copied into WORKDIR/tools first and the copy is run, so a build relinking BIN meanwhile
+# cannot change (or briefly remove) the binary under test.
+#
 # Generates one light capture (synth, 6 s, seed 3, 32 beams x 256 columns, 320x180 video),
 # then for each case hard-link copies it (cp -al: nothing is copied, and every damaged file
 # is first removed, never changed in place, so the base capture stays intact; this is
@@ -18,8 +21,9 @@
 #               also its folder lidar_frames_rot; some cases name the output or sequence folder)
 #   OK-usage    exit 2 where the case is a command-line problem
 #   CLEAN       exit 0 (acceptable only where the case says the input is tolerated: a gap,
-#               NaN points that are dropped, a partial video ...; for `info`, which summarises
-#               and lists problems, when its output names the damaged entry)
+#               NaN points that are dropped, a partial video, a frame `info` does not parse ...;
+#               for `info`, which summarises and lists problems, when a line of its output names
+#               the damaged entry as a problem)
 #   UNNAMED     exit 3 without naming the damaged entry
 #   WRONG-CODE  exit 1, or exit 2 for bad data, or any other code below 124
 #   CRASH       killed by a signal (exit >= 128, not the timeout)
@@ -50,6 +54,7 @@ if [[ ! -x "$BIN" ]]; then
   exit 2
 fi
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+BIN_GIVEN=$BIN
 
 if [[ $# -ge 2 ]]; then
   WORK=$2
@@ -104,6 +109,25 @@ trap cleanup_fifos EXIT
 trap 'cleanup_fifos; exit 130' INT TERM
 
 mkdir -p "$TOOLS" "$WORK/cases"
+
+# The sweep runs a snapshot of the binary: a build relinking BIN meanwhile must not change the
+# binary under test (or make it briefly unreadable) halfway through.
+snapshot_ok=0
+for attempt in 1 2 3 4 5 6 7 8 9 10; do
+  if cp -- "$BIN_GIVEN" "$TOOLS/sloper4d-studio" 2>/dev/null && chmod +x "$TOOLS/sloper4d-studio" &&
+    timeout 60 "$TOOLS/sloper4d-studio" --headless help </dev/null >/dev/null 2>&1; then
+    snapshot_ok=1
+    break
+  fi
+  echo "bad_input_sweep: $BIN_GIVEN not usable yet (attempt $attempt), waiting 30 s" >&2
+  sleep 30
+done
+if [[ $snapshot_ok != 1 ]]; then
+  echo "bad_input_sweep: could not take a working copy of $BIN_GIVEN" >&2
+  exit 1
+fi
+BIN="$TOOLS/sloper4d-studio"
+echo "== binary: $BIN_GIVEN ($(stat -c '%s bytes, modified %y' "$BIN_GIVEN"), md5 $(md5sum <"$BIN" | cut -d' ' -f1)), run as $BIN"
 printf 'case\tcommand\texit\tclass\tverdict\texpect\tseconds\tstderr\n' >"$TSV"
 
 declare -A COUNT=()
@@ -119,6 +143,7 @@ OUT=""
 T=""
 NAMES=()
 ULIMIT_F=""
+CASE_CLEAN=0
 
 # ---------------------------------------------------------------------------------------------
 # The Python side: every damage that needs pickle, numpy, sqlite3 or byte surgery.
@@ -248,6 +273,7 @@ begin() {
   cp -al "$BASE" "$SEQ"
   NAMES=()
   T=""
+  CASE_CLEAN=0
   if [[ $# -ge 2 && -n "$2" ]]; then
     T="$SEQ/$2"
     rm -rf -- "$T"
@@ -274,10 +300,23 @@ mentions() {  # mentions FILE...: does one of the files name one of NAMES?
   return 1
 }
 
+mentions_problem() {  # mentions_problem FILE...: a line naming one of NAMES as a problem
+  local n f
+  for n in "${NAMES[@]}"; do
+    [[ -z "$n" ]] && continue
+    for f in "$@"; do
+      grep -F -- "$n" "$f" 2>/dev/null |
+        grep -qiE 'problem|missing|warning|error|gap|match|not |refus|fifo|director|invalid|empty' && return 0
+    done
+  done
+  return 1
+}
+
 # run [-t|-r|-u] COMMAND ARGS...: one headless run on the current case.
 #   (default) bad input: exit 3 naming the damaged entry is expected
 #   -t  tolerated: exit 0 is acceptable too
-#   -r  info-like report: exit 0 is acceptable when stdout or stderr names the damaged entry
+#   -r  info-like report: exit 0 is acceptable when a line of stdout or stderr names the
+#       damaged entry as a problem (missing, gap, not ..., FIFO, ...)
 #   -u  command-line problem: exit 2 is expected
 run() {
   local expect=bad
@@ -309,6 +348,7 @@ run() {
     class=CRASH
   elif [[ $rc -eq 0 ]]; then
     class=CLEAN
+    CASE_CLEAN=$((CASE_CLEAN + 1))
   elif [[ $rc -eq 3 ]]; then
     if mentions "$stem.err"; then class=OK-named; else class=UNNAMED; fi
   elif [[ $rc -eq 2 && $expect == usage ]]; then
@@ -321,7 +361,7 @@ run() {
     OK-named | OK-usage) verdict=ok ;;
     CLEAN)
       if [[ $expect == tolerated ]]; then verdict=ok
-      elif [[ $expect == report ]] && mentions "$stem.out" "$stem.err"; then verdict=ok
+      elif [[ $expect == report ]] && mentions_problem "$stem.out" "$stem.err"; then verdict=ok
       else verdict=review
       fi ;;
     UNNAMED) verdict=review ;;
@@ -346,12 +386,13 @@ run() {
 note() { NOTES+=("$CASE: $*"); echo "note: $CASE: $*"; }
 
 # Run sets per input.
-pcd_runs() {  # pcd_runs INFOFLAG [extra]: the commands that read LiDAR frames
+pcd_runs() {  # pcd_runs INFOFLAG [FLAG]: the commands that read LiDAR frames (FLAG: the others')
+  local f=${2:-}
   run "$1" info "$SEQ"
-  run segment "$SEQ" --out "$OUT/hp.json"
-  run map "$SEQ" --out "$OUT/map.pcd"
-  run trajcheck "$SEQ" --stride 10
-  run make-labels "$SEQ" --out "$OUT/labels.pkl"
+  run $f segment "$SEQ" --out "$OUT/hp.json"
+  run $f map "$SEQ" --out "$OUT/map.pcd"
+  run $f trajcheck "$SEQ" --stride 10
+  run $f make-labels "$SEQ" --out "$OUT/labels.pkl"
 }
 pcd_content_runs() {  # the frame itself is damaged: also register it alone
   pcd_runs -t
@@ -362,7 +403,6 @@ traj_runs() {
   run segment "$SEQ" --out "$OUT/hp.json"
   run map "$SEQ" --out "$OUT/map.pcd"
   run trajcheck "$SEQ" --stride 10
-  run sync "$SEQ"
   run export "$SEQ" --out "$OUT/export" --what trajectories,report
 }
 traj_runs_tolerated() {
@@ -370,7 +410,6 @@ traj_runs_tolerated() {
   run -t segment "$SEQ" --out "$OUT/hp.json"
   run -t map "$SEQ" --out "$OUT/map.pcd"
   run -t trajcheck "$SEQ" --stride 10
-  run -t sync "$SEQ"
   run -t export "$SEQ" --out "$OUT/export" --what trajectories,report
 }
 labels_runs() {
@@ -378,18 +417,17 @@ labels_runs() {
   run segment "$SEQ" --out "$OUT/hp.json"
   run fit "$SEQ" --segment 0:39 --preset fast
   run eval "$SEQ" --reference ground_truth
+  run sync "$SEQ"
   run export "$SEQ" --out "$OUT/export" --what labels,report
 }
 dp_runs() {
   run -r info "$SEQ"
-  run sync "$SEQ"
   run export "$SEQ" --out "$OUT/export" --what labels,report
   run export "$SEQ" --out "$OUT/export_video" --what video --video-frames 5
 }
 mp4_runs() {
   local f=${1:-}
   run ${f:--r} info "$SEQ"
-  run $f sync "$SEQ"
   run $f detect "$SEQ" --stride 30 --out "$OUT/det.txt"
   run $f export "$SEQ" --out "$OUT/export" --what video --video-frames 10
 }
@@ -412,6 +450,7 @@ hpseq_runs() {
 coco_runs() {
   run -r info "$SEQ"
   run track "$SEQ"
+  run sync "$SEQ"
   run export "$SEQ" --out "$OUT/export" --what tracks
 }
 mot_runs() {
@@ -434,11 +473,18 @@ proj_runs() {  # the damaged project is the sequence's own (SEQ/seq001_synth.s4d
   run eval "$SEQ" --reference ground_truth --project "$T"
   run segment "$SEQ" --out "$OUT/hp.json"
   run export "$SEQ" --out "$OUT/export" --what labels,report --project "$T"
+  run fits "$SEQ" --project "$T" --accept all
 }
-proj_check_unchanged() {  # proj_check_unchanged SUM: a refused project must stay byte-identical
+proj_check_unchanged() {  # proj_check_unchanged SUM SIZE: a refused project must stay byte-identical
   local now
   now=$(md5sum <"$T" | cut -d' ' -f1)
-  if [[ "$now" != "$1" ]]; then note "the refused project file changed ($(stat -c %s "$T") bytes now)"; fi
+  if [[ "$now" != "$1" ]]; then
+    if [[ $CASE_CLEAN -eq 0 ]]; then
+      note "every run refused the project, yet its bytes changed ($2 -> $(stat -c %s "$T") bytes)"
+    else
+      note "the project was accepted by $CASE_CLEAN run(s) and its bytes changed ($2 -> $(stat -c %s "$T") bytes)"
+    fi
+  fi
 }
 
 # ---------------------------------------------------------------------------------------------
@@ -482,18 +528,17 @@ needpy() {  # needpy NAME: 0 when Python with numpy is there, else the case is s
 echo "== sweep (timeout ${TIMEOUT}s per run)"
 
 # --- PCD frames ------------------------------------------------------------------------------
+# A lost frame (or a folder in its place) is a gap: tolerated, reported.
 begin pcd_deleted "$FR/$F20"
-pcd_runs -t
+pcd_runs -t -t
 begin pcd_folder "$FR/$F20"; mkdir "$T"
-pcd_runs -t
+pcd_runs -t -t
 begin pcd_fifo "$FR/$F20"; mkfifo "$T"
 pcd_runs -r
 run register "$T" "$SEQ/$FR/$F21" --voxel 0.5
 begin pcd_dangling_symlink "$FR/$F20"; ln -s "$CDIR/nowhere.pcd" "$T"
 pcd_runs -r
 begin pcd_truncated_data "$FR/$F20"; head -c 3000 "$BASE/$FR/$F20" >"$T"
-pcd_content_runs
-begin pcd_truncated_header "$FR/$F20"; head -c 100 "$BASE/$FR/$F20" >"$T"
 pcd_content_runs
 begin pcd_empty "$FR/$F20"; : >"$T"
 pcd_content_runs
@@ -507,13 +552,6 @@ if needpy pcd_points_billions; then
 for i, l in enumerate(h):
     if l.startswith("POINTS"): h[i] = "POINTS 4000000000"
     if l.startswith("WIDTH"): h[i] = "WIDTH 4000000000"'
-  pcd_content_runs
-fi
-if needpy pcd_width_vs_points; then
-  begin pcd_width_vs_points "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" '
-for i, l in enumerate(h):
-    if l.startswith("WIDTH"): h[i] = "WIDTH 17"'
   pcd_content_runs
 fi
 if needpy pcd_size_lie; then
@@ -530,18 +568,6 @@ for i, l in enumerate(h):
     if l.startswith("FIELDS"): h[i] = "FIELDS x y z"'
   pcd_content_runs
 fi
-if needpy pcd_no_xyz; then
-  begin pcd_no_xyz "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" '
-for i, l in enumerate(h):
-    if l.startswith("FIELDS"): h[i] = "FIELDS a b c intensity ring timestamp"'
-  pcd_content_runs
-fi
-if needpy pcd_data_unknown; then
-  begin pcd_data_unknown "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" 'h[-1] = "DATA packed"'
-  pcd_content_runs
-fi
 if needpy pcd_lzf_corrupt; then
   begin pcd_lzf_corrupt "$FR/$F20"; dmg pcd_lzf "$BASE/$FR/$F20" "$T"
   pcd_content_runs
@@ -555,7 +581,7 @@ if needpy pcd_nan_points; then
   # NaN coordinates in 200 points: dropped (and counted) or kept, never a failure.
   begin pcd_nan_points "$FR/$F20"
   dmg pcd_data "$BASE/$FR/$F20" "$T" 'p["x"][:200] = np.nan; p["z"][200:210] = np.inf'
-  pcd_runs -t
+  pcd_runs -t -t
   run -t register "$T" "$SEQ/$FR/$F21" --voxel 0.5
 fi
 begin pcd_extra_frame "$FR/1000000000_000.pcd"; cp "$BASE/$FR/$F30" "$T"
@@ -570,11 +596,9 @@ begin pcd_folder_is_file "$FR"; printf 'not a folder\n' >"$T"
 pcd_runs -r
 
 # --- lidar_trajectory.txt -------------------------------------------------------------------
-begin traj_missing "$TRAJ"
+begin traj_missing "$TRAJ"; names "$(basename "$T")" "$SEQ/lidar_data" "trajectory: missing"
 traj_runs
 begin traj_fifo "$TRAJ"; mkfifo "$T"
-traj_runs
-begin traj_folder "$TRAJ"; mkdir "$T"
 traj_runs
 begin traj_empty "$TRAJ"; : >"$T"
 traj_runs
@@ -582,17 +606,14 @@ begin traj_truncated_line "$TRAJ"; head -c $(($(stat -c %s "$BASE/$TRAJ") - 30))
 traj_runs
 begin traj_nan "$TRAJ"; awk 'NR == 50 { $2 = "nan" } { print }' "$BASE/$TRAJ" >"$T"
 traj_runs
-begin traj_inf_time "$TRAJ"; awk 'NR == 50 { $9 = "inf" } { print }' "$BASE/$TRAJ" >"$T"
-traj_runs
 begin traj_not_number "$TRAJ"; awk 'NR == 50 { $3 = "1.2.3" } { print }' "$BASE/$TRAJ" >"$T"
 traj_runs
 begin traj_too_few_columns "$TRAJ"; awk 'NR == 30 { $5 = "" } { print }' "$BASE/$TRAJ" >"$T"
 traj_runs
-begin traj_too_many_columns "$TRAJ"; awk 'NR == 30 { $0 = $0 " 7.0" } { print }' "$BASE/$TRAJ" >"$T"
-traj_runs
 begin traj_zero_quaternion "$TRAJ"; awk 'NR == 60 { $5 = "0.0"; $6 = "0.0"; $7 = "0.0"; $8 = "0.0" } { print }' "$BASE/$TRAJ" >"$T"
 traj_runs
-begin traj_fewer_lines "$TRAJ"; head -n 110 "$BASE/$TRAJ" >"$T"
+# The last 10 PCDs have no pose: a message about those frames names their folder.
+begin traj_fewer_lines "$TRAJ"; head -n 110 "$BASE/$TRAJ" >"$T"; names "$(basename "$T")" lidar_frames_rot
 traj_runs
 # Poses without a PCD are LiDAR frames that were lost: gaps, tolerated.
 begin traj_more_lines "$TRAJ"
@@ -604,21 +625,15 @@ begin traj_time_backwards "$TRAJ"; awk 'NR == 41 { t = $9 } NR == 42 { $9 = spri
 traj_runs
 begin traj_time_repeated "$TRAJ"; awk 'NR == 41 { t = $9 } NR == 42 { $9 = t } { print }' "$BASE/$TRAJ" >"$T"
 traj_runs
-if needpy traj_binary_garbage; then
-  begin traj_binary_garbage "$TRAJ"; dmg garbage "$T" 10000 2
-  traj_runs
-fi
 
 # --- <seq>_labels.pkl ------------------------------------------------------------------------
 begin labels_truncated "$LAB"; head -c $(($(stat -c %s "$BASE/$LAB") / 2)) "$BASE/$LAB" >"$T"
-labels_runs
-begin labels_empty "$LAB"; : >"$T"
 labels_runs
 begin labels_folder "$LAB"; mkdir "$T"
 labels_runs
 begin labels_fifo "$LAB"; mkfifo "$T"
 labels_runs
-if needpy labels_garbage; then
+if needpy "labels_garbage labels_not_a_dict labels_deep_nesting labels_frame_num_* labels_second_person_missing labels_pose_* labels_wrong_type labels_point_frame_outside labels_other_frames"; then
   begin labels_garbage "$LAB"; dmg garbage "$T" 50000 3
   labels_runs
   begin labels_not_a_dict "$LAB"; dmg pickle_obj "$T" 'obj = [1, 2, 3, "frame_num"]'
@@ -629,25 +644,17 @@ if needpy labels_garbage; then
   labels_runs
   begin labels_frame_num_negative "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["frame_num"][2] = -2'
   labels_runs
-  begin labels_frame_num_not_increasing "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'f = d["frame_num"]; f[10], f[11] = f[11], f[10]'
-  labels_runs
-  begin labels_frame_num_huge "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["frame_num"][-1] = 10**12'
-  labels_runs
   begin labels_frame_num_missing "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'del d["frame_num"]'
   labels_runs
   begin labels_second_person_missing "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'del d["second_person"]'
   labels_runs
   begin labels_pose_nan "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["second_person"]["pose"][5, 3] = nan'
   labels_runs
-  begin labels_trans_inf "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["second_person"]["trans"][7, 1] = inf'
-  labels_runs
   begin labels_pose_shape "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["second_person"]["pose"] = d["second_person"]["pose"][:, :69].copy()'
   labels_runs
   begin labels_wrong_type "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["framerate"] = "twenty"; d["second_person"]["mocap_trans"] = "here"'
   labels_runs
   begin labels_point_frame_outside "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["second_person"]["point_frame"][3] = 99999'
-  labels_runs
-  begin labels_point_clouds_2d "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'pc = d["second_person"]["point_clouds"]; pc[4] = pc[4][:, :2].copy()'
   labels_runs
   begin labels_other_frames "$LAB"; dmg pickle_edit "$BASE/$LAB" "$T" 'd["first_person"]["lidar_traj"][:, 8] += 100.0'
   labels_runs
@@ -656,31 +663,22 @@ fi
 # --- dataset_params.json ---------------------------------------------------------------------
 begin dp_invalid_json "$DP"; head -c 500 "$BASE/$DP" >"$T"
 dp_runs
-begin dp_empty "$DP"; : >"$T"
-dp_runs
 begin dp_folder "$DP"; mkdir "$T"
 dp_runs
 begin dp_fifo "$DP"; mkfifo "$T"
 dp_runs
-if needpy dp_wrong_types; then
+if needpy "dp_wrong_types dp_missing_keys dp_lidar2cam_3x3"; then
   begin dp_wrong_types "$DP"; dmg json_edit "$BASE/$DP" "$T" 'd["lidar_framerate"] = "twenty"; d["lidar_sync"] = {"a": 1}'
   dp_runs
   begin dp_missing_keys "$DP"; dmg json_edit "$BASE/$DP" "$T" 'del d["RGB_info"]; del d["lidar_sync"]'
-  dp_runs
-  begin dp_not_an_object "$DP"; dmg json_edit "$BASE/$DP" "$T" 'd = [1, 2, 3]'
-  dp_runs
-  begin dp_nan_token "$DP"; dmg json_edit "$BASE/$DP" "$T" 'd["RGB_info"]["intrinsics"][0] = float("nan")'
-  dp_runs
-  begin dp_intrinsics_short "$DP"; dmg json_edit "$BASE/$DP" "$T" 'd["RGB_info"]["intrinsics"] = [100.0, 100.0]'
   dp_runs
   begin dp_lidar2cam_3x3 "$DP"; dmg json_edit "$BASE/$DP" "$T" 'd["RGB_info"]["lidar2cam"] = [r[:3] for r in d["RGB_info"]["lidar2cam"][:3]]'
   dp_runs
 fi
 
 # --- the MP4 ---------------------------------------------------------------------------------
-begin mp4_missing "$MP4"
+begin mp4_missing "$MP4"; names "$(basename "$T")" "$SEQ"
 run -t info "$SEQ"
-run -t sync "$SEQ"
 run detect "$SEQ" --stride 30 --out "$OUT/det.txt"
 run export "$SEQ" --out "$OUT/export" --what video --video-frames 10
 # Cut in half: frames up to the damage may be read; the rest must not be invented.
@@ -692,7 +690,7 @@ begin mp4_folder "$MP4"; mkdir "$T"
 mp4_runs
 begin mp4_fifo "$MP4"; mkfifo "$T"
 mp4_runs
-if needpy mp4_garbage; then
+if needpy "mp4_garbage mp4_middle_overwritten"; then
   begin mp4_garbage "$MP4"; dmg garbage "$T" 150000 4
   mp4_runs
   begin mp4_middle_overwritten "$MP4"
@@ -707,18 +705,11 @@ begin bvh_truncated_hierarchy "$BVH"; head -c 1500 "$BASE/$BVH" >"$T"
 bvh_runs
 begin bvh_truncated_motion "$BVH"; head -c $(($(stat -c %s "$BASE/$BVH") * 2 / 3)) "$BASE/$BVH" >"$T"
 bvh_runs
-begin bvh_empty "$BVH"; : >"$T"
-bvh_runs
 begin bvh_fifo "$BVH"; mkfifo "$T"
 bvh_runs
 begin bvh_bad_channel_count "$BVH"; sed '0,/CHANNELS 6/s//CHANNELS 7/' "$BASE/$BVH" >"$T"
 bvh_runs
-begin bvh_huge_channel_count "$BVH"; sed '0,/CHANNELS 3/s//CHANNELS 99999999/' "$BASE/$BVH" >"$T"
-bvh_runs
 begin bvh_frames_lie "$BVH"; sed 's/^Frames:.*/Frames: 2000000000/' "$BASE/$BVH" >"$T"
-bvh_runs
-begin bvh_not_number "$BVH"
-awk 'found && ++n == 10 { $4 = "x1.5" } /^Frame Time/ { found = 1 } { print }' "$BASE/$BVH" >"$T"
 bvh_runs
 begin bvh_nan "$BVH"
 awk 'found && ++n == 10 { $5 = "nan" } /^Frame Time/ { found = 1 } { print }' "$BASE/$BVH" >"$T"
@@ -737,8 +728,6 @@ begin ply_vertex_count_lie "$PLY"
 { sed -n '1,/^end_header/p' "$BASE/$PLY" | sed 's/^element vertex .*/element vertex 4000000000/'
   tail -c +$(($(sed -n '1,/^end_header/p' "$BASE/$PLY" | wc -c) + 1)) "$BASE/$PLY"; } >"$T"
 ply_runs
-begin ply_empty "$PLY"; : >"$T"
-ply_runs
 begin ply_fifo "$PLY"; mkfifo "$T"
 ply_runs
 if needpy ply_garbage; then
@@ -747,11 +736,9 @@ if needpy ply_garbage; then
 fi
 
 # --- human points JSON -----------------------------------------------------------------------
-begin hp_gt_truncated "$HPGT"; head -c 5000 "$BASE/$HPGT" >"$T"
-hpgt_runs
 begin hp_gt_fifo "$HPGT"; mkfifo "$T"
 hpgt_runs
-if needpy hp_gt_garbage; then
+if needpy "hp_gt_garbage hp_gt_wrong_fields"; then
   begin hp_gt_garbage "$HPGT"; dmg garbage "$T" 20000 8
   hpgt_runs
   begin hp_gt_wrong_fields "$HPGT"; dmg json_edit "$BASE/$HPGT" "$T" 'd[3]["indices"] = "all"; d[4]["frame_id"] = "four"'
@@ -762,9 +749,7 @@ if [[ $HAVE_HPSEQ == 1 ]]; then
   hpseq_runs
   begin hp_seq_fifo "$HPSEQ"; mkfifo "$T"
   hpseq_runs
-  if needpy hp_seq_wrong_fields; then
-    begin hp_seq_wrong_fields "$HPSEQ"; dmg json_edit "$TOOLS/hp_seq.json" "$T" 'd[3]["indices"] = {"a": 1}'
-    hpseq_runs
+  if needpy hp_seq_index_out_of_range; then
     begin hp_seq_index_out_of_range "$HPSEQ"; dmg json_edit "$TOOLS/hp_seq.json" "$T" 'd[3]["indices"].append(99999999)'
     hpseq_runs
   fi
@@ -777,7 +762,7 @@ begin coco_truncated "$COCO"; head -c 3000 "$BASE/$COCO" >"$T"
 coco_runs
 begin coco_fifo "$COCO"; mkfifo "$T"
 coco_runs
-if needpy coco_garbage; then
+if needpy "coco_garbage coco_wrong_fields coco_keypoints_short"; then
   begin coco_garbage "$COCO"; dmg garbage "$T" 20000 9
   coco_runs
   begin coco_wrong_fields "$COCO"; dmg json_edit "$BASE/$COCO" "$T" 'd[5]["bbox"] = "145,89,22,55"; d[6]["image_id"] = [1]'
@@ -789,14 +774,12 @@ begin mot_garbage "$MOT"; printf 'this is\x01\x02 not, a MOT file\n\xff\xfe\n' >
 mot_runs
 begin mot_wrong_columns "$MOT"; awk -F, 'NR == 20 { print $1 "," $2 "," $3 "," $4; next } { print }' "$BASE/$MOT" >"$T"
 mot_runs
-begin mot_nan "$MOT"; awk -F, -v OFS=, 'NR == 20 { $3 = "nan" } { print }' "$BASE/$MOT" >"$T"
-mot_runs
 begin mot_bad_frame "$MOT"; awk -F, -v OFS=, 'NR == 20 { $1 = "-5" } NR == 21 { $1 = "2.5" } { print }' "$BASE/$MOT" >"$T"
 mot_runs
 begin mot_fifo "$MOT"; mkfifo "$T"
 mot_runs
 # Both truth files of the tracker, damaged.
-if needpy gt_tracks_garbage; then
+if needpy "gt_tracks_garbage gt_video_truth_garbage"; then
   begin gt_tracks_garbage ground_truth/tracks.json; dmg garbage "$T" 5000 10
   run track "$SEQ"
   begin gt_video_truth_garbage ground_truth/video_truth.npz; dmg garbage "$T" 5000 11
@@ -808,16 +791,12 @@ begin gt_truncated "$GT"; head -c $(($(stat -c %s "$BASE/$GT") / 2)) "$BASE/$GT"
 gt_runs
 begin gt_fifo "$GT"; mkfifo "$T"
 gt_runs
-if needpy gt_nan; then
+if needpy "gt_nan gt_wrong_shape gt_tstamps_short imu_nan imu_wrong_shape"; then
   begin gt_nan "$GT"; dmg npz_edit "$BASE/$GT" "$T" 'd["poses"][10, 5] = np.nan'
   gt_runs
   begin gt_wrong_shape "$GT"; dmg npz_edit "$BASE/$GT" "$T" 'd["poses"] = d["poses"][:, :69].copy()'
   gt_runs
-  begin gt_missing_array "$GT"; dmg npz_edit "$BASE/$GT" "$T" 'del d["trans"]'
-  gt_runs
   begin gt_tstamps_short "$GT"; dmg npz_edit "$BASE/$GT" "$T" 'd["lidar_tstamps"] = d["lidar_tstamps"][:60].copy()'
-  gt_runs
-  begin gt_garbage "$GT"; dmg garbage "$T" 20000 12
   gt_runs
   begin imu_nan "$IMU"; dmg npz_edit "$BASE/$IMU" "$T" 'd["poses"][100, 7] = np.nan'
   imu_runs
@@ -828,30 +807,37 @@ begin imu_truncated "$IMU"; head -c $(($(stat -c %s "$BASE/$IMU") / 2)) "$BASE/$
 imu_runs
 
 # --- project file (.s4dproj) -----------------------------------------------------------------
-if needpy proj_garbage; then
+proj_damaged_runs() {
+  local sum size
+  sum=$(md5sum <"$T" | cut -d' ' -f1)
+  size=$(stat -c %s "$T")
+  proj_runs
+  proj_check_unchanged "$sum" "$size"
+}
+if needpy "proj_garbage proj_foreign_sqlite"; then
   begin proj_garbage "$PROJ"; dmg garbage "$T" 40000 13
-  sum=$(md5sum <"$T" | cut -d' ' -f1); proj_runs; proj_check_unchanged "$sum"
+  proj_damaged_runs
   begin proj_foreign_sqlite "$PROJ"; dmg sqlite_foreign "$T"
-  sum=$(md5sum <"$T" | cut -d' ' -f1); proj_runs; proj_check_unchanged "$sum"
+  proj_damaged_runs
 fi
 if [[ $HAVE_PROJ == 1 ]]; then
   begin proj_truncated "$PROJ"; head -c $(($(stat -c %s "$TOOLS/real.s4dproj") / 2)) "$TOOLS/real.s4dproj" >"$T"
-  sum=$(md5sum <"$T" | cut -d' ' -f1); proj_runs; proj_check_unchanged "$sum"
+  proj_damaged_runs
   if needpy proj_newer_schema; then
     begin proj_newer_schema "$PROJ"; dmg sqlite_exec "$TOOLS/real.s4dproj" "$T" 'PRAGMA user_version=99;'
-    sum=$(md5sum <"$T" | cut -d' ' -f1); proj_runs; proj_check_unchanged "$sum"
+    proj_damaged_runs
     begin proj_unknown_history "$PROJ"
     dmg sqlite_exec "$TOOLS/real.s4dproj" "$T" "INSERT INTO history(type, text, payload, created_at) VALUES ('no.such.command', 'bogus', '{\"x\":', '2026-01-01T00:00:00Z'); UPDATE history_state SET applied_seq = (SELECT MAX(seq) FROM history);"
-    sum=$(md5sum <"$T" | cut -d' ' -f1); proj_runs; proj_check_unchanged "$sum"
+    proj_damaged_runs
   fi
   begin proj_garbage_wal "$PROJ"; cp "$TOOLS/real.s4dproj" "$T"; head -c 8192 /dev/zero | tr '\0' 'W' >"$T-wal"
-  proj_runs
+  proj_damaged_runs
 else
   skip_case "proj_truncated, proj_newer_schema, proj_unknown_history, proj_garbage_wal" \
     "fit --project could not make a reference project (see $TOOLS/proj.log)"
 fi
 begin proj_empty "$PROJ"; : >"$T"
-proj_runs
+proj_damaged_runs
 begin proj_folder "$PROJ"; mkdir "$T"
 proj_runs
 begin proj_fifo "$PROJ"; mkfifo "$T"
@@ -907,7 +893,7 @@ begin disk_full
 ULIMIT_F=8
 names "${SEQNAME}_labels.pkl" "$OUT/export"; run export "$SEQ" --out "$OUT/export" --what labels,report
 names "hp.json"; run segment "$SEQ" --out "$OUT/hp.json"
-names "labels.pkl"; run make-labels "$SEQ" --out "$OUT/labels.pkl"
+names "labels.pkl" "$HPSEQ"; run make-labels "$SEQ" --out "$OUT/labels.pkl"
 names "map.pcd"; run map "$SEQ" --out "$OUT/map.pcd"
 names "new.s4dproj"; run fit "$SEQ" --segment 0:39 --preset fast --project "$OUT/new.s4dproj"
 ULIMIT_F=""

@@ -6,7 +6,6 @@
 #include <optional>
 
 #include "core/base/error.h"
-#include "core/commands/args.h"
 #include "core/formats/coco_json.h"
 #include "core/formats/mot_text.h"
 #include "core/labels/labels.h"
@@ -96,8 +95,7 @@ auto callPlugin(const QString& input, F&& f) {
 
 fs::path checkedOutput(const fs::path& out, bool overwrite) {
   if (fs::exists(out) && !overwrite) {
-    // The command line must change (--force or another --out): a usage error, as in every command.
-    throw cli::UsageError(out.string() + " exists (pass --force, or choose another output)");
+    throw OutputExists(out.string());
   }
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
   return out;

@@ -32,6 +32,14 @@ class InvalidArgument : public Error {
   using Error::Error;
 };
 
+// An output file that exists where the caller did not allow overwriting it: the request must
+// change (--force, another --out), so the headless commands report it as a usage error.
+class OutputExists : public InvalidArgument {
+ public:
+  explicit OutputExists(const std::string& path)
+      : InvalidArgument(path + " exists; pass --force to overwrite it") {}
+};
+
 // Thrown by JobContext::throwIfCancelled(); callers treat it as a normal stop, not a failure.
 class Cancelled : public Error {
  public:

@@ -39,8 +39,7 @@ int runBvh2Smpl(CommandContext& ctx) {
   args.parse(ctx.args, 1, 1);
   const fs::path bvhPath = args.positional()[0];
   const fs::path out = args.require("out");
-  if (fs::exists(out) && !args.has("force"))
-    throw UsageError(out.string() + " exists; pass --force to overwrite it");
+  if (fs::exists(out) && !args.has("force")) throw OutputExists(out.string());
   mocap::BvhToSmplOptions options;
   if (args.get("unit-scale") == "auto") {
     options.unitScale = 0;

@@ -121,12 +121,7 @@ int runDetect(CommandContext& ctx) {
   } else {
     request.video = input;
   }
-  const fs::path out = request.out.empty()
-                           ? (layout ? pipeline::defaultDetectionsPath(input, request.coco)
-                                     : pipeline::defaultVideoDetectionsPath(input, request.coco))
-                           : request.out;
-  if (fs::exists(out) && !args.has("force"))
-    throw UsageError(out.string() + " exists; pass --force to overwrite it");
+  // An existing output without --force: OutputExists from the pipeline, a usage error.
   const pipeline::DetectOutcome outcome = pipeline::detectPeopleToFile(request, ctx.job);
   const detect::VideoDetectionResult& result = outcome.result;
   const fs::path& videoPath = outcome.video;

@@ -44,10 +44,7 @@ int runMakeLabels(CommandContext& ctx) {
   if (args.has("model")) request.modelNpz = args.get("model");
   request.resegment = args.has("resegment");
   request.overwrite = args.has("force");
-  const fs::path out =
-      request.out.empty() ? pipeline::defaultLabelsPath(request.sequence) : request.out;
-  if (!request.overwrite && fs::exists(out))
-    throw UsageError(out.string() + " exists; pass --force to overwrite it");
+  // An existing output without --force: OutputExists from the pipeline, a usage error.
   const fs::path projectFile = args.has("project")
                                    ? fs::path(args.get("project"))
                                    : discoverSequence(request.sequence).defaultProjectFile();

@@ -61,11 +61,7 @@ int runMap(CommandContext& ctx) {
   const fs::path out = args.has("out") ? fs::path(args.get("out")) : pipeline::defaultMapPath(seq);
   const fs::path meshOut =
       args.has("mesh-out") ? fs::path(args.get("mesh-out")) : pipeline::defaultMeshPath(seq);
-  if (!args.has("force")) {
-    if (fs::exists(out)) throw UsageError(out.string() + " exists; pass --force to overwrite it");
-    if (withMesh && fs::exists(meshOut))
-      throw UsageError(meshOut.string() + " exists; pass --force to overwrite it");
-  }
+  // Existing outputs without --force: OutputExists from the pipeline, a usage error.
 
   pipeline::MapBuildRequest request;
   request.sequence = seq;
@@ -74,7 +70,7 @@ int runMap(CommandContext& ctx) {
   request.meshOptions = meshOptions;
   request.out = out;
   request.meshOut = meshOut;
-  request.overwrite = true;  // refused above unless --force
+  request.overwrite = args.has("force");
   if (args.has("project")) {
     const fs::path projectFile = args.get("project");
     if (!fs::is_regular_file(projectFile))

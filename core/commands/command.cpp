@@ -46,6 +46,9 @@ int runCommand(const CommandInfo& command, CommandContext& context) {
   } catch (const Cancelled&) {
     context.err << "cancelled\n";
     return kExitCancelled;
+  } catch (const OutputExists& e) {  // the command line must change: --force or another --out
+    context.err << "error: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const InvalidArgument& e) {
     // The commands turn bad options into UsageError; what reaches here came from the data
     // (a value a computation refuses), so it is bad input.

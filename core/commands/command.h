@@ -41,6 +41,7 @@ const CommandInfo* findCommand(std::string_view name);
 void registerBuiltinCommands();
 
 // Runs one command with the error policy: UsageError -> usage text and kExitUsage,
+// OutputExists (an output without --force) -> message and kExitUsage,
 // FormatError, InvalidArgument (a value from the data refused) and filesystem errors (an
 // output path that cannot be made) -> message and kExitBadInput, Cancelled -> kExitCancelled,
 // other exceptions -> kExitInternalError.

@@ -189,8 +189,7 @@ labels::Labels buildCaptureLabels(const CaptureLabelsRequest& r, JobContext& job
 CaptureLabelsOutcome writeCaptureLabels(const CaptureLabelsRequest& r, JobContext& job) {
   CaptureLabelsOutcome o;
   o.out = r.out.empty() ? defaultLabelsPath(r.sequence) : r.out;
-  if (!r.overwrite && fs::exists(o.out))
-    throw InvalidArgument(o.out.string() + " exists; pass --force to overwrite it");
+  if (!r.overwrite && fs::exists(o.out)) throw OutputExists(o.out.string());
   const labels::Labels L = buildCaptureLabels(r, job, &o);
   job.throwIfCancelled();
   labels::writeLabels(o.out, L);

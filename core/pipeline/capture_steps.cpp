@@ -26,8 +26,7 @@ std::string sequenceName(const fs::path& seq) {
 constexpr double kAutoScaleHeight = 540.0;
 
 void refuseExisting(const fs::path& out, bool overwrite) {
-  if (!overwrite && fs::exists(out))
-    throw InvalidArgument(out.string() + " exists; pass --force to overwrite it");
+  if (!overwrite && fs::exists(out)) throw OutputExists(out.string());
 }
 
 }  // namespace

@@ -40,6 +40,12 @@ void requireLabelsOnTimeline(const labels::Labels& labels, const std::string& la
 }
 
 void requireLidarPairing(const Sequence& sequence) {
+  const SequenceLayout& layout = sequence.layout();
+  if (!sequence.trajectoryProblem().empty())
+    throw FormatError(layout.lidarTrajectory.string(), sequence.trajectoryProblem());
+  if (!layout.lidarFramesDir.empty() &&
+      sequence.lidarTimeline().size() == sequence.lidarTimeline().gaps.size())
+    throw FormatError(layout.lidarFramesDir.string(), "holds no PCD frames");
   const LidarTimeline& t = sequence.lidarTimeline();
   if (t.unmatchedFiles.empty()) return;
   throw FormatError(

@@ -20,9 +20,10 @@ class Sequence;
 void requireLabelsOnTimeline(const labels::Labels& labels, const std::string& labelsFile,
                              const LidarTimeline& timeline);
 
-// Throws FormatError naming the frame folder when a PCD file matches no frame of the capture
-// (its time is no trajectory pose's, or repeats another file's): a count that time cannot
-// resolve. Gaps are not an error.
+// Throws FormatError naming the file when the frames cannot be paired: lidar_trajectory.txt is
+// present but unreadable (or its times do not increase), the frame folder holds no frame, or a
+// PCD file matches no frame of the capture (its time is no trajectory pose's, or repeats
+// another file's: a count that time cannot resolve). Gaps are not an error.
 void requireLidarPairing(const Sequence& sequence);
 
 }  // namespace s4d

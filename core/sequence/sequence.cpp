@@ -72,13 +72,17 @@ void Sequence::readTrajectory() {
       setTimes(s, t);
       for (std::size_t i = 1; i < t.size(); ++i)
         if (!(t[i] > t[i - 1])) {  // unusable as the frames' clock: the PCD names are used
-          s.problems.push_back("pose " + std::to_string(i) +
-                               " is not later than the one before (t=" + std::to_string(t[i]) +
-                               "); the trajectory is not used");
+          trajectoryProblem_ = "pose " + std::to_string(i) +
+                               " is not later than the one before (t=" + std::to_string(t[i]) + ")";
+          s.problems.push_back(trajectoryProblem_ + "; the trajectory is not used");
           trajectory_.clear();
           break;
         }
+    } catch (const FormatError& e) {
+      trajectoryProblem_ = e.problem();
+      s.problems.push_back(e.what());
     } catch (const Error& e) {
+      trajectoryProblem_ = e.what();
       s.problems.push_back(e.what());
     }
   }
@@ -92,6 +96,8 @@ void Sequence::pairLidar() {
   if (fileTimes.empty()) {  // no frames to pair: the trajectory alone is the clock
     for (const auto& p : trajectory_) timeline_.times.push_back(p.time);
     timeline_.fileOfSlot.assign(timeline_.times.size(), -1);
+    if (lidar_)  // an empty frame folder: every frame is missing (no folder: no frames at all)
+      for (std::size_t i = 0; i < timeline_.times.size(); ++i) timeline_.gaps.push_back(i);
     timeline_.period = medianFramePeriod(timeline_.times);
     return;
   }

@@ -49,6 +49,9 @@ class Sequence {
   bool hasLidarFrame(std::size_t index) const { return timeline_.hasFile(index); }
   // Names of the PCD files no frame took (their time is no pose's, or repeats a file's).
   const std::vector<std::string>& unmatchedLidarFiles() const { return unmatchedNames_; }
+  // Why lidar_trajectory.txt, present, could not serve as the frames' clock; empty when it
+  // could (or is absent).
+  const std::string& trajectoryProblem() const { return trajectoryProblem_; }
   // The frame's PCD; an empty path for a gap. Throws InvalidArgument out of range.
   const std::filesystem::path& lidarFramePath(std::size_t index) const;
   // Loads (or returns the cached) frame; throws FormatError for a bad file or a gap (naming
@@ -75,6 +78,7 @@ class Sequence {
   std::shared_ptr<LidarFrameFolder> lidar_;  // null when the sequence has no frame folder
   LidarTimeline timeline_;
   std::vector<std::string> unmatchedNames_;
+  std::string trajectoryProblem_;
   Trajectory trajectory_;
   std::vector<StreamSummary> summaries_;
 };

@@ -93,6 +93,18 @@ cp "$TMP/gap_seq/lidar_data/lidar_frames_rot/$(ls "$TMP/seq/lidar_data/lidar_fra
 check segment-unmatched 3 "$BIN" --headless segment "$TMP/gap_seq"
 expect_text segment-unmatched-named "$TMP/err.txt" "1000000000_000.pcd"
 
+# A trajectory that is there but cannot be read is bad input for the commands that pair by it;
+# an empty frame folder too (segment wrote '0 frames' and exit 0).
+cp -r "$TMP/seq" "$TMP/traj_seq"
+sed -i '3s/^\([0-9]*\) [^ ]*/\1 nan/' "$TMP/traj_seq/lidar_data/lidar_trajectory.txt"
+check segment-bad-trajectory 3 "$BIN" --headless segment "$TMP/traj_seq"
+expect_text segment-bad-trajectory-named "$TMP/err.txt" "lidar_trajectory.txt"
+check export-bad-trajectory 3 "$BIN" --headless export "$TMP/traj_seq" --out "$TMP/traj_out" --what labels
+rm -f "$TMP/traj_seq/lidar_data/lidar_frames_rot/"*.pcd
+cp "$TMP/seq/lidar_data/lidar_trajectory.txt" "$TMP/traj_seq/lidar_data/lidar_trajectory.txt"
+check segment-no-frames 3 "$BIN" --headless segment "$TMP/traj_seq"
+expect_text segment-no-frames-named "$TMP/err.txt" "lidar_frames_rot: holds no PCD frames"
+
 # Labels that do not hold what they index are bad input (3) in every command, named.
 cp -r "$TMP/seq" "$TMP/nan_seq"
 /usr/bin/python3 - "$TMP/nan_seq" <<'PY'
