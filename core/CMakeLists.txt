@@ -18,7 +18,7 @@ s4d_core_module(points DEPENDS s4d_model s4d_pointcloud s4d_labels nlohmann_json
 s4d_core_module(synth DEPENDS s4d_body s4d_pointcloud s4d_video s4d_labels s4d_formats s4d_npz
                 opencv_core opencv_imgproc)                   # synthetic capture generator
 s4d_core_module(mocap DEPENDS s4d_body s4d_formats s4d_npz)  # BVH skeleton motion to SMPL
-s4d_core_module(sync DEPENDS s4d_model s4d_body s4d_mocap s4d_labels s4d_formats s4d_project nlohmann_json::nlohmann_json)  # jump peaks, clock models
+s4d_core_module(sync DEPENDS s4d_model s4d_body s4d_mocap s4d_labels s4d_formats s4d_project s4d_sequence nlohmann_json::nlohmann_json)  # jump peaks, clock models
 s4d_core_module(calib DEPENDS s4d_model s4d_points s4d_project opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
                 opencv_videoio nlohmann_json::nlohmann_json)  # intrinsics, PnP, ground plane, R_WI
 s4d_core_module(track DEPENDS s4d_model s4d_formats s4d_project)  # 2D tracker, track edits (undoable)

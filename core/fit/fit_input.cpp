@@ -8,6 +8,8 @@
 #include "core/body/procedural_body.h"
 #include "core/labels/labels.h"
 #include "core/pointcloud/ply.h"
+#include "core/sequence/labels_timeline.h"
+#include "core/sequence/sequence.h"
 #include "core/sequence/sequence_layout.h"
 
 namespace s4d::fit {
@@ -74,6 +76,11 @@ FitInput loadFitInput(const fs::path& sequenceDir, const FitInputLoadOptions& op
     throw FormatError(file, "first_person lidar_traj does not have one row per frame_num");
   if (sp.pointFrame.size() != sp.pointClouds.size())
     throw FormatError(file, "second_person point_frame and point_clouds differ in length");
+  {  // the labels must sit on the capture's frames, as segment and export check
+    SequenceOpenOptions open;
+    open.summarizeStreams = false;
+    requireLabelsOnTimeline(lab, file, Sequence::open(sequenceDir, open)->lidarTimeline());
+  }
 
   FitInput in;
   in.model = std::make_shared<const BodyModel>(

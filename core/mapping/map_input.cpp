@@ -76,6 +76,7 @@ MapInput openMapInput(const fs::path& framesDir, const fs::path& trajectoryFile,
   in.poses = readSloperTrajectory(trajectoryFile);  // FormatError on NaN / bad lines
   const std::string traj = trajectoryFile.string();
   if (in.frames->empty()) throw FormatError(framesDir.string(), "no .pcd frames");
+  if (in.poses.empty()) throw FormatError(traj, "holds no poses");
   for (std::size_t i = 0; i < in.poses.size(); ++i) {
     const TimedPose& p = in.poses[i];
     if (!p.translation.allFinite() || !p.rotation.coeffs().allFinite())

@@ -70,6 +70,10 @@ void Sequence::readTrajectory() {
       std::vector<double> t;
       for (const auto& p : trajectory_) t.push_back(p.time);
       setTimes(s, t);
+      if (t.empty()) {  // there but empty: not a clock either
+        trajectoryProblem_ = "holds no poses";
+        s.problems.push_back(trajectoryProblem_);
+      }
       for (std::size_t i = 1; i < t.size(); ++i)
         if (!(t[i] > t[i - 1])) {  // unusable as the frames' clock: the PCD names are used
           trajectoryProblem_ = "pose " + std::to_string(i) +

@@ -12,25 +12,15 @@
 #include "core/labels/labels.h"
 #include "core/mocap/bvh_to_smpl.h"
 #include "core/npz/npz.h"
+#include "core/sequence/labels_timeline.h"
+#include "core/sequence/sequence.h"
+#include "core/sequence/sequence_layout.h"
 
 namespace s4d::sync {
 namespace fs = std::filesystem;
 namespace {
 
 // The first file in `dir` whose name ends with `suffix` (sorted by name), or empty.
-fs::path findEnding(const fs::path& dir, const std::string& suffix) {
-  std::vector<fs::path> hits;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (e.is_regular_file() && n.size() >= suffix.size() &&
-        n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
-      hits.push_back(e.path());
-  }
-  std::sort(hits.begin(), hits.end());
-  return hits.empty() ? fs::path() : hits.front();
-}
-
 void finishStream(StreamSync& s, const std::vector<double>& lidarPeaks,
                   const SequenceSyncOptions& o) {
   s.match = matchPeaks(s.peaks, lidarPeaks, o.match);
@@ -205,10 +195,17 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     job->reportProgress(fraction, what);
   };
   stage(0.0, "reading the labels");
-  const fs::path labelsPath = findEnding(dir, "_labels.pkl");
-  if (labelsPath.empty())
-    throw InvalidArgument("sync: " + dir.string() + " holds no <seq>_labels.pkl");
+  // The parts as every command finds them (by name: a folder or FIFO named like the labels is
+  // refused by its reader, naming it, instead of being called missing).
+  const SequenceLayout layout = discoverSequence(dir);
+  const fs::path labelsPath = layout.labels;
+  if (labelsPath.empty()) throw FormatError(dir.string(), "no <seq>_labels.pkl (sync needs it)");
   const labels::Labels L = labels::readLabels(labelsPath);
+  {  // the LiDAR peaks are timed by the labels' rows: they must sit on the capture's frames
+    SequenceOpenOptions open;
+    open.summarizeStreams = false;
+    requireLabelsOnTimeline(L, labelsPath.string(), Sequence::open(dir, open)->lidarTimeline());
+  }
   SequenceSync out;
   out.video.stream = "video";
   out.imu.stream = "imu";
@@ -252,7 +249,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
   // IMU: jumps in the mocap motion at its native rate.
   Waveform imuWave;
   std::map<std::size_t, JumpTiming> jumps;  // by LiDAR peak index, once re-timed
-  const fs::path imuPath = findEnding(dir / "mocap_data", ".npz");
+  const fs::path imuPath = layout.imuNpz;
   if (imuPath.empty()) {
     out.imu.message = "imu: no mocap_data/*.npz";
   } else {
@@ -281,7 +278,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
     out.video.peakScores.assign(o.videoPeaks.size(), 1.0);
     finishStream(out.video, out.lidarPeaks, opt);
   } else {
-    const fs::path motPath = findEnding(dir, "_tracks_mot.txt");
+    const fs::path motPath = layout.detectionsMot;
     const double fps = L.rgbInfo ? L.rgbInfo->camera.fps : 0;
     if (motPath.empty() || !(fps > 0)) {
       out.video.message = "video: no <seq>_tracks_mot.txt or no RGB_info fps";
@@ -332,7 +329,7 @@ SequenceSync synchronizeSequence(const fs::path& dir, const SequenceSyncOptions&
         obs.camera = L.rgbInfo->camera;
         obs.camera.fps = fps;
         obs.boxes = boxes;
-        const fs::path cocoPath = findEnding(dir, "_detections_coco.json");
+        const fs::path cocoPath = layout.detectionsCoco;
         if (!cocoPath.empty()) {
           std::vector<Detection> withKeypoints;
           for (CocoResult& r : readCocoResults(cocoPath)) {

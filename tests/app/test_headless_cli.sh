@@ -100,10 +100,30 @@ sed -i '3s/^\([0-9]*\) [^ ]*/\1 nan/' "$TMP/traj_seq/lidar_data/lidar_trajectory
 check segment-bad-trajectory 3 "$BIN" --headless segment "$TMP/traj_seq"
 expect_text segment-bad-trajectory-named "$TMP/err.txt" "lidar_trajectory.txt"
 check export-bad-trajectory 3 "$BIN" --headless export "$TMP/traj_seq" --out "$TMP/traj_out" --what labels
+: > "$TMP/traj_seq/lidar_data/lidar_trajectory.txt"  # there but empty
+for cmd in segment map trajcheck; do
+  check "$cmd-empty-trajectory" 3 "$BIN" --headless $cmd "$TMP/traj_seq"
+  expect_text "$cmd-empty-trajectory-named" "$TMP/err.txt" "lidar_trajectory.txt: holds no poses"
+done
 rm -f "$TMP/traj_seq/lidar_data/lidar_frames_rot/"*.pcd
 cp "$TMP/seq/lidar_data/lidar_trajectory.txt" "$TMP/traj_seq/lidar_data/lidar_trajectory.txt"
 check segment-no-frames 3 "$BIN" --headless segment "$TMP/traj_seq"
 expect_text segment-no-frames-named "$TMP/err.txt" "lidar_frames_rot: holds no PCD frames"
+
+# Labels made for other frames (their rows' LiDAR times are not the frames'): every command that
+# pairs them with the capture says so, naming the labels (fit blamed the ground truth).
+cp -r "$TMP/seq" "$TMP/other_seq"
+/usr/bin/python3 - "$TMP/other_seq" <<'PY'
+import glob, pickle, sys
+path = glob.glob(sys.argv[1] + "/*_labels.pkl")[0]
+d = pickle.load(open(path, "rb"))
+d["first_person"]["lidar_traj"][:, 8] += 100.0
+pickle.dump(d, open(path, "wb"))
+PY
+for cmd in fit sync segment; do
+  check "$cmd-other-frames" 3 "$BIN" --headless $cmd "$TMP/other_seq"
+  expect_text "$cmd-other-frames-named" "$TMP/err.txt" "_labels.pkl: first_person.lidar_traj: row 0 (frame_num 0) is at t=1634710315.000"
+done
 
 # Labels that do not hold what they index are bad input (3) in every command, named.
 cp -r "$TMP/seq" "$TMP/nan_seq"

@@ -5,12 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "cached_capture.h"
 #include "core/base/error.h"
 #include "core/base/job.h"
 #include "core/npz/npz.h"
 #include "core/sync/sequence_sync.h"
 #include "core/synth/generator.h"
-#include "cached_capture.h"
 #include "test_support.h"
 
 namespace s4d::sync {
@@ -129,9 +129,23 @@ TEST_F(SequenceSyncErrors, PeaksThatCannotBeMatchedGiveAMessageNotAModel) {
   }
 }
 
-TEST(SequenceSync, FolderWithoutLabels) {
+// Bad input naming the folder; a folder or FIFO named like the labels is named itself (sync
+// finds the parts as every command does, sequence_layout.h).
+TEST(SequenceSync, FolderWithoutLabelsAndLabelsThatAreNoFile) {
   test::TempDir empty("syncempty");
-  EXPECT_THROW(synchronizeSequence(empty.path()), InvalidArgument);
+  try {
+    synchronizeSequence(empty.path());
+    ADD_FAILURE() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(e.file(), empty.path().string());
+  }
+  std::filesystem::create_directory(empty.path() / "seq_labels.pkl");
+  try {
+    synchronizeSequence(empty.path());
+    ADD_FAILURE() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("seq_labels.pkl"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
