@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/file_util.h"
 #include "core/base/json_text.h"
 #include "core/commands/args.h"
 #include "core/commands/builtin_commands.h"
@@ -69,10 +70,12 @@ std::size_t applyProjectEdits(const SequenceLayout& layout, const ArgParser& arg
   const std::filesystem::path file = args.has("project")
                                          ? std::filesystem::path(args.get("project"))
                                          : layout.defaultProjectFile();
-  if (!std::filesystem::is_regular_file(file)) {
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(file, ec))) {
     if (args.has("project")) throw FormatError(file.string(), "no such project file");
     return 0;
   }
+  requireRegularFile(file);  // a folder or FIFO where the project should be is named, not skipped
   ProjectOpenOptions open;
   open.createIfMissing = false;
   ProjectStore store(file, open);

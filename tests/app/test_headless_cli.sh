@@ -110,6 +110,12 @@ cp "$TMP/seq/lidar_data/lidar_trajectory.txt" "$TMP/traj_seq/lidar_data/lidar_tr
 check segment-no-frames 3 "$BIN" --headless segment "$TMP/traj_seq"
 expect_text segment-no-frames-named "$TMP/err.txt" "lidar_frames_rot: holds no PCD frames"
 
+# A folder or FIFO where the sequence's project should be is named, not silently skipped.
+cp -r "$TMP/seq" "$TMP/proj_seq"
+mkdir "$TMP/proj_seq/proj_seq.s4dproj"
+check segment-project-folder 3 "$BIN" --headless segment "$TMP/proj_seq"
+expect_text segment-project-folder-named "$TMP/err.txt" "proj_seq.s4dproj: is a directory"
+
 # Labels made for other frames (their rows' LiDAR times are not the frames'): every command that
 # pairs them with the capture says so, naming the labels (fit blamed the ground truth).
 cp -r "$TMP/seq" "$TMP/other_seq"
