@@ -3,13 +3,16 @@
 # GL tests take turns (RESOURCE_LOCK xvfb) and each has a display number of its own
 # (xvfb-run -n): `xvfb-run -a` alone starts at :99 for every test, and a test that started
 # while the previous test's server on :99 was still going away found no server ("bad X server
-# connection. DISPLAY=:99", seen in full parallel runs).
+# connection. DISPLAY=:99", seen in full parallel runs). That was not all: with its own display
+# test_viewport_offscreen still failed so ("DISPLAY=:143") right after its first test, whose
+# child process is the server's last client: Xvfb resets when its last client leaves, and a
+# connection made during the reset is refused. -noreset keeps the server up.
 set_property(GLOBAL PROPERTY S4D_NEXT_DISPLAY 140)
 function(s4d_xvfb_test name)  # s4d_xvfb_test(NAME COMMAND...): the command under its own Xvfb
   get_property(display GLOBAL PROPERTY S4D_NEXT_DISPLAY)
   math(EXPR next "${display} + 1")
   set_property(GLOBAL PROPERTY S4D_NEXT_DISPLAY ${next})
-  add_test(NAME ${name} COMMAND xvfb-run -a -n ${display} -s "-screen 0 1280x1024x24" ${ARGN})
+  add_test(NAME ${name} COMMAND xvfb-run -a -n ${display} -s "-screen 0 1280x1024x24 -noreset" ${ARGN})
 endfunction()
 
 function(s4d_qtest name)
