@@ -546,28 +546,22 @@ if needpy pcd_garbage; then
   begin pcd_garbage "$FR/$F20"; dmg garbage "$T" 100000 1
   pcd_content_runs
 fi
-if needpy pcd_points_billions; then
-  begin pcd_points_billions "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" '
+pcd_header_case() {  # pcd_header_case NAME PYTHON: the 20th frame's header edited by PYTHON (on h)
+  needpy "$1" || return 0
+  begin "$1" "$FR/$F20"
+  dmg pcd_header "$BASE/$FR/$F20" "$T" "$2"
+  pcd_content_runs
+}
+pcd_header_case pcd_points_billions '
 for i, l in enumerate(h):
     if l.startswith("POINTS"): h[i] = "POINTS 4000000000"
     if l.startswith("WIDTH"): h[i] = "WIDTH 4000000000"'
-  pcd_content_runs
-fi
-if needpy pcd_size_lie; then
-  begin pcd_size_lie "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" '
+pcd_header_case pcd_size_lie '
 for i, l in enumerate(h):
     if l.startswith("SIZE"): h[i] = "SIZE 4 4 4 4 4 8"'
-  pcd_content_runs
-fi
-if needpy pcd_fields_short; then
-  begin pcd_fields_short "$FR/$F20"
-  dmg pcd_header "$BASE/$FR/$F20" "$T" '
+pcd_header_case pcd_fields_short '
 for i, l in enumerate(h):
     if l.startswith("FIELDS"): h[i] = "FIELDS x y z"'
-  pcd_content_runs
-fi
 if needpy pcd_lzf_corrupt; then
   begin pcd_lzf_corrupt "$FR/$F20"; dmg pcd_lzf "$BASE/$FR/$F20" "$T"
   pcd_content_runs

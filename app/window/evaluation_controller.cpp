@@ -115,7 +115,8 @@ int EvaluationController::evaluate(const QString& reference, eval::TrajectoryAli
       [result, caption, seqDir, spec, io, alignment, scratch](JobContext& job) {
         job.reportProgress(0.0, "reading the motions");
         const ExportInputs in = loadExportInputs(seqDir, io);
-        const FramedMotion ref = readReferenceMotion(in.sequence->layout(), spec);
+        const FramedMotion ref =
+            readReferenceMotion(in.sequence->layout(), spec, &in.sequence->lidarTimeline());
         const FramedMotion est{in.motion.motion, in.labels.frameNum,
                                "current motion of " + in.sequence->name()};
         job.throwIfCancelled();

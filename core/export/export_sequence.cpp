@@ -76,7 +76,7 @@ std::optional<MotionEvalResult> evaluateForReport(const ExportInputs& in, const 
                : "none";
   }
   if (spec == "none") return std::nullopt;
-  const FramedMotion ref = readReferenceMotion(layout, spec);
+  const FramedMotion ref = readReferenceMotion(layout, spec, &in.sequence->lidarTimeline());
   source = ref.source;
   FramedMotion est{in.motion.motion, in.labels.frameNum, "current motion"};
   MotionEvalOptions eo;

@@ -21,12 +21,17 @@ bool endsWith(const std::string& s, const std::string& tail) {
 // The truth's rows on the capture's LiDAR frames, paired by their lidar_tstamps; rows at no
 // frame's time are left out.
 FramedMotion groundTruthOnLidarFrames(const SequenceLayout& layout,
-                                      const std::filesystem::path& path) {
+                                      const std::filesystem::path& path,
+                                      const LidarTimeline* lidar) {
   const pipeline::GroundTruthMotion truth = pipeline::readGroundTruth(path);
-  SequenceOpenOptions open;
-  open.summarizeStreams = false;  // the frames' times are all it needs
-  const auto sequence = Sequence::open(layout.root, open);
-  const std::vector<std::int64_t> ids = pipeline::truthFrameIds(truth, sequence->lidarTimeline());
+  std::shared_ptr<Sequence> sequence;
+  if (!lidar) {  // the caller has not opened the sequence: its frames' times are all it needs
+    SequenceOpenOptions open;
+    open.summarizeStreams = false;
+    sequence = Sequence::open(layout.root, open);
+    lidar = &sequence->lidarTimeline();
+  }
+  const std::vector<std::int64_t> ids = pipeline::truthFrameIds(truth, *lidar);
   FramedMotion out;
   out.source = path.string();
   out.motion.betas = truth.motion.betas;
@@ -103,13 +108,14 @@ FramedMotion readLabelsTruth(const std::filesystem::path& path) {
 
 }  // namespace
 
-FramedMotion readReferenceMotion(const SequenceLayout& layout, const std::string& spec) {
+FramedMotion readReferenceMotion(const SequenceLayout& layout, const std::string& spec,
+                                 const LidarTimeline* lidar) {
   if (spec == "ground_truth") {
     const auto path = layout.root / "ground_truth" / "smpl_gt.npz";
     if (!std::filesystem::is_regular_file(path)) {
       throw FormatError(path.string(), "no ground truth (only generated sequences have one)");
     }
-    return groundTruthOnLidarFrames(layout, path);
+    return groundTruthOnLidarFrames(layout, path, lidar);
   }
   if (endsWith(spec, ".npz")) return readMotionNpz(spec);
   if (endsWith(spec, ".pkl")) return readLabelsTruth(spec);

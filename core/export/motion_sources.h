@@ -16,6 +16,7 @@
 #include "core/sequence/sequence_layout.h"
 
 namespace s4d {
+struct LidarTimeline;
 
 struct FramedMotion {
   SmplMotion motion;
@@ -25,7 +26,9 @@ struct FramedMotion {
 
 // Throws FormatError naming the file for missing or malformed files (wrong shapes, NaN,
 // labels without opt_pose), InvalidArgument for a spec that names no known source.
-FramedMotion readReferenceMotion(const SequenceLayout& layout, const std::string& spec);
+// `lidar`: the sequence's frames when the caller has it open (else the sequence is opened).
+FramedMotion readReferenceMotion(const SequenceLayout& layout, const std::string& spec,
+                                 const LidarTimeline* lidar = nullptr);
 FramedMotion readEstimateMotion(const std::string& spec);
 
 }  // namespace s4d

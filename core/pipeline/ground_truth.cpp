@@ -57,15 +57,8 @@ std::vector<int> truthRowsAt(const GroundTruthMotion& truth, const std::vector<d
       for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = int(i);
     return rows;
   }
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    const auto it = std::lower_bound(stamps.begin(), stamps.end(), times[i]);
-    double best = tolerance;
-    for (auto c = it == stamps.begin() ? it : it - 1; c != stamps.end() && c <= it; ++c)
-      if (std::abs(*c - times[i]) <= best) {
-        best = std::abs(*c - times[i]);
-        rows[i] = int(c - stamps.begin());
-      }
-  }
+  for (std::size_t i = 0; i < times.size(); ++i)
+    rows[i] = nearestTimeWithin(stamps, times[i], tolerance);
   return rows;
 }
 

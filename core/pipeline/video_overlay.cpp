@@ -1,4 +1,5 @@
 #include "core/pipeline/video_overlay.h"
+#include "core/sequence/lidar_timeline.h"
 
 #include <algorithm>
 #include <cmath>
@@ -37,24 +38,11 @@ int videoFrameAtMasterTime(const VideoIndex& index, const sync::PiecewiseClock& 
 }
 
 int lidarFrameAtMasterTime(const std::vector<double>& times, double t, double tolerance) {
-  if (times.empty() || !std::isfinite(t)) return -1;
-  const auto it = std::lower_bound(times.begin(), times.end(), t);
-  std::size_t i = static_cast<std::size_t>(it - times.begin());
-  if (i == times.size() || (i > 0 && std::abs(times[i - 1] - t) <= std::abs(times[i] - t))) --i;
-  return std::abs(times[i] - t) <= tolerance ? static_cast<int>(i) : -1;
+  return nearestTimeWithin(times, t, tolerance);
 }
 
 double lidarPairingTolerance(const std::vector<double>& lidarTimes) {
-  double period = 0.05;  // 20 Hz when there are not two frames to tell
-  if (lidarTimes.size() > 1) {
-    std::vector<double> steps;  // a sample of the steps is enough for their median
-    for (std::size_t i = 1; i < lidarTimes.size();
-         i += std::max<std::size_t>(1, lidarTimes.size() / 256))
-      steps.push_back(lidarTimes[i] - lidarTimes[i - 1]);
-    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
-    period = steps[steps.size() / 2];
-  }
-  return 0.5 * period + 1e-6;
+  return 0.5 * medianFramePeriod(lidarTimes) + 1e-6;
 }
 
 int lidarFrameOfVideoFrame(const VideoIndex& index, const sync::PiecewiseClock& videoClock,

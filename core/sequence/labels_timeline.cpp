@@ -1,22 +1,12 @@
 #include "core/sequence/labels_timeline.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include "core/base/error.h"
 #include "core/labels/labels.h"
 #include "core/sequence/sequence.h"
 
 namespace s4d {
-namespace {
-
-std::string seconds(double t) {
-  char s[64];
-  std::snprintf(s, sizeof s, "%.3f", t);
-  return s;
-}
-
-}  // namespace
 
 void requireLabelsOnTimeline(const labels::Labels& labels, const std::string& labelsFile,
                              const LidarTimeline& timeline) {
@@ -33,8 +23,8 @@ void requireLabelsOnTimeline(const labels::Labels& labels, const std::string& la
     if (std::abs(t - frameTime) > timeline.tolerance)
       throw FormatError(labelsFile, "first_person.lidar_traj: row " + std::to_string(k) +
                                         " (frame_num " + std::to_string(f) +
-                                        ") is at t=" + seconds(t) + ", but LiDAR frame " +
-                                        std::to_string(f) + " is at t=" + seconds(frameTime) +
+                                        ") is at t=" + frameTimeText(t) + ", but LiDAR frame " +
+                                        std::to_string(f) + " is at t=" + frameTimeText(frameTime) +
                                         ": the labels were made for other frames");
   }
 }
@@ -49,10 +39,11 @@ void requireLidarPairing(const Sequence& sequence) {
   const LidarTimeline& t = sequence.lidarTimeline();
   if (t.unmatchedFiles.empty()) return;
   throw FormatError(
-      sequence.layout().lidarFramesDir.string(),
+      layout.lidarFramesDir.string(),
       std::to_string(t.unmatchedFiles.size()) + " PCD files match no LiDAR frame " +
           (sequence.lidarTrajectory().empty() ? "(a time repeated)" : "of lidar_trajectory.txt") +
-          " within " + seconds(t.tolerance) + " s, e.g. " + sequence.unmatchedLidarFiles().front());
+          " within " + frameTimeText(t.tolerance) + " s, e.g. " +
+          sequence.unmatchedLidarFiles().front());
 }
 
 }  // namespace s4d

@@ -17,14 +17,28 @@ double medianFramePeriod(const std::vector<double>& sortedTimes) {
   return p > 0 ? p : 0.05;
 }
 
+int nearestTimeWithin(const std::vector<double>& sortedTimes, double t, double tolerance) {
+  if (sortedTimes.empty() || !std::isfinite(t)) return -1;
+  const auto it = std::lower_bound(sortedTimes.begin(), sortedTimes.end(), t);
+  std::size_t i = static_cast<std::size_t>(it - sortedTimes.begin());
+  if (i == sortedTimes.size() ||
+      (i > 0 && std::abs(sortedTimes[i - 1] - t) <= std::abs(sortedTimes[i] - t)))
+    --i;
+  return std::abs(sortedTimes[i] - t) <= tolerance ? static_cast<int>(i) : -1;
+}
+
+std::string frameTimeText(double seconds) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3f", seconds);
+  return text;
+}
+
 std::string LidarTimeline::gapText(std::size_t listed) const {
   if (gaps.empty()) return {};
   std::string s = std::to_string(gaps.size()) + (gaps.size() == 1 ? " gap: " : " gaps: ");
-  for (std::size_t i = 0; i < gaps.size() && i < listed; ++i) {
-    char t[64];
-    std::snprintf(t, sizeof t, "%.3f", times[gaps[i]]);
-    s += (i ? ", frame " : "frame ") + std::to_string(gaps[i]) + " (t=" + t + ")";
-  }
+  for (std::size_t i = 0; i < gaps.size() && i < listed; ++i)
+    s += (i ? ", frame " : "frame ") + std::to_string(gaps[i]) +
+         " (t=" + frameTimeText(times[gaps[i]]) + ")";
   if (gaps.size() > listed) s += ", ...";
   return s;
 }
@@ -70,22 +84,12 @@ LidarTimeline pairLidarFrames(const std::vector<double>& fileTimes, const Trajec
   t.tolerance = framePairingTolerance(t.period);
   t.fileOfSlot.assign(t.times.size(), -1);
   for (std::size_t i = 0; i < fileTimes.size(); ++i) {
-    const double ft = fileTimes[i];
-    const auto it = std::lower_bound(t.times.begin(), t.times.end(), ft);
-    std::size_t best = t.times.size();
-    double bestDistance = t.tolerance;
-    for (auto c = it == t.times.begin() ? it : it - 1; c != t.times.end() && c <= it; ++c) {
-      const double d = std::abs(*c - ft);
-      if (d <= bestDistance) {
-        bestDistance = d;
-        best = std::size_t(c - t.times.begin());
-      }
-    }
-    if (best == t.times.size() || t.fileOfSlot[best] >= 0) {
+    const int slot = nearestTimeWithin(t.times, fileTimes[i], t.tolerance);
+    if (slot < 0 || t.fileOfSlot[std::size_t(slot)] >= 0) {
       t.unmatchedFiles.push_back(i);  // no pose at this time, or the slot's frame came already
       continue;
     }
-    t.fileOfSlot[best] = std::ptrdiff_t(i);
+    t.fileOfSlot[std::size_t(slot)] = std::ptrdiff_t(i);
   }
   for (std::size_t s = 0; s < t.fileOfSlot.size(); ++s)
     if (t.fileOfSlot[s] < 0) t.gaps.push_back(s);

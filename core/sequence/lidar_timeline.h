@@ -32,6 +32,11 @@ struct LidarTimeline {
 
 // The median step of a time-sorted list (0.05 s, 20 Hz, with fewer than two times).
 double medianFramePeriod(const std::vector<double>& sortedTimes);
+// Index of the time in `sortedTimes` nearest to t (the earlier on a tie), or -1 when it is more
+// than `tolerance` away (or t is not finite, or the list is empty).
+int nearestTimeWithin(const std::vector<double>& sortedTimes, double t, double tolerance);
+// "%.3f" seconds, as frame names and trajectory files write a time.
+std::string frameTimeText(double seconds);
 
 // How far two stamps of one LiDAR frame may be apart: a quarter of the frame period, at least
 // 2 ms (names and trajectory times are "%.3f" seconds).

@@ -94,18 +94,16 @@ void Sequence::readTrajectory() {
 }
 
 void Sequence::pairLidar() {
-  std::vector<double> fileTimes;
-  if (lidar_)
-    for (const auto& e : lidar_->entries()) fileTimes.push_back(e.time);
-  if (fileTimes.empty()) {  // no frames to pair: the trajectory alone is the clock
+  if (!lidar_) {  // no frame folder: the trajectory alone is the clock, and no frame is missing
     for (const auto& p : trajectory_) timeline_.times.push_back(p.time);
     timeline_.fileOfSlot.assign(timeline_.times.size(), -1);
-    if (lidar_)  // an empty frame folder: every frame is missing (no folder: no frames at all)
-      for (std::size_t i = 0; i < timeline_.times.size(); ++i) timeline_.gaps.push_back(i);
     timeline_.period = medianFramePeriod(timeline_.times);
     return;
   }
-  timeline_ = pairLidarFrames(fileTimes, trajectory_);
+  std::vector<double> fileTimes;
+  for (const auto& e : lidar_->entries()) fileTimes.push_back(e.time);
+  timeline_ = pairLidarFrames(fileTimes, trajectory_);  // an empty folder: every frame a gap
+  if (fileTimes.empty()) return;  // the lidar summary says "the folder holds no PCD frames"
   StreamSummary& lidar = summaries_.front();
   if (!timeline_.gaps.empty()) {
     lidar.problems.push_back(timeline_.gapText() + " (no PCD file at that time)");
@@ -148,11 +146,10 @@ std::shared_ptr<const PointCloud> Sequence::lidarFrame(std::size_t index) const 
     throw InvalidArgument("LiDAR frame " + std::to_string(index) + " out of range (" +
                           std::to_string(lidarFrameCount()) + " frames)");
   if (!timeline_.hasFile(index)) {
-    char t[64];
-    std::snprintf(t, sizeof t, "%.3f", timeline_.times[index]);
-    throw FormatError(layout_.lidarFramesDir.string(), "LiDAR frame " + std::to_string(index) +
-                                                           " (t=" + t +
-                                                           ") is a gap: no PCD file at that time");
+    throw FormatError(layout_.lidarFramesDir.string(),
+                      "LiDAR frame " + std::to_string(index) +
+                          " (t=" + frameTimeText(timeline_.times[index]) +
+                          ") is a gap: no PCD file at that time");
   }
   return lidar_->frame(std::size_t(timeline_.fileOfSlot[index]));
 }
