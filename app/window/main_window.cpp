@@ -340,12 +340,13 @@ void MainWindow::openSequence(const QString& folder) {
             s.count = static_cast<std::size_t>(result->video->info().frameCount);
           if (s.name == "video" && !result->videoProblem.isEmpty())
             s.problems.push_back(result->videoProblem.toStdString());
-          rows.emplace_back(
-              QString::fromStdString(s.name),
-              s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
-                              (s.problems.empty() ? QString()
-                                                  : tr(" (%1 problems)").arg(s.problems.size()))
-                        : tr("missing"));
+          rows.emplace_back(QString::fromStdString(s.name),
+                            s.present ? (s.count ? tr("%1 items").arg(s.count) : tr("present")) +
+                                            (s.problems.empty() ? QString()
+                                             : s.problems.size() == 1
+                                                 ? tr(" (1 problem)")
+                                                 : tr(" (%1 problems)").arg(s.problems.size()))
+                                      : tr("missing"));
         }
         inspector_->setSection(tr("Sequence"), rows);
         setWindowTitle(

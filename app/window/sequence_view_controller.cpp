@@ -176,7 +176,10 @@ void SequenceViewController::onFrameChanged(int frame, double time) {
   if (gate_ && panes_.viewport->isVisible()) gate_->hold(stepDeadlineMs_);
   if (frame < static_cast<int>(sequence_->lidarFrameCount())) {
     wantedLidarFrame_ = frame;
-    cloudWorker_->request(frame);
+    if (sequence_->hasLidarFrame(static_cast<std::size_t>(frame)))
+      cloudWorker_->request(frame);
+    else  // a gap of the capture: no points, rather than the last frame's left on screen
+      lidarLayer_->setCloud(PointCloud{}, frame);
   }
   trajectoryLayer_->setCurrentIndex(frame);
   sceneLayers_->setFrame(frame);
@@ -261,8 +264,10 @@ void SequenceViewController::updateInspector(int frame, double time) {
                     QString("%1 / %2").arg(frame).arg(sequence_->lidarFrameCount()));
   rows.emplace_back(tr("master time"), QString::number(time, 'f', 3) + " s");
   if (frame < static_cast<int>(sequence_->lidarFrameCount()))
-    rows.emplace_back(tr("file"),
-                      QString::fromStdString(sequence_->lidarFramePath(frame).filename().string()));
+    rows.emplace_back(tr("file"), sequence_->hasLidarFrame(static_cast<std::size_t>(frame))
+                                      ? QString::fromStdString(
+                                            sequence_->lidarFramePath(frame).filename().string())
+                                      : tr("none: a gap in the capture (no PCD at this time)"));
   if (video_) {
     rows.emplace_back(tr("video frame"), QString::number(wantedVideoFrame_));
     rows.emplace_back(tr("video clock"), QString::fromStdString(clocks_.video.source));

@@ -2,6 +2,9 @@
 // timeline, check that the LiDAR layer, the video pane and the inspector follow the
 // playhead, open the shortcut sheet, refuse a conflicting shortcut, fail clearly on a bad
 // folder, close; a step lays out no dock again.
+#include <algorithm>
+#include <filesystem>
+
 #include <QAction>
 #include <QApplication>
 #include <QDockWidget>
@@ -130,6 +133,42 @@ class MainWindowTest : public QObject {
     QCOMPARE(w.timeline()->playheadTime(), t);
     w.actions()->action("play.end")->trigger();
     QCOMPARE(w.playback()->currentFrame(), w.playback()->frameCount() - 1);
+    w.close();
+  }
+
+  // A LiDAR frame whose PCD is missing is a gap: stepping onto it shows no points (not the
+  // previous frame's scan, as a new user found), the inspector says so, and the timeline marks
+  // it on its own lane.
+  void aGapFrameShowsNoPointsAndSaysSo() {
+    const std::filesystem::path gapSeq = dir_->path() / "gap_seq";
+    std::filesystem::copy(seq_.toStdString(), gapSeq, std::filesystem::copy_options::recursive);
+    std::vector<std::filesystem::path> pcds;
+    for (const auto& e :
+         std::filesystem::directory_iterator(gapSeq / "lidar_data" / "lidar_frames_rot"))
+      pcds.push_back(e.path());
+    std::sort(pcds.begin(), pcds.end());
+    std::filesystem::remove(pcds[20]);
+    app::MainWindow w;
+    w.show();
+    QSignalSpy opened(&w, &app::MainWindow::sequenceOpened);
+    w.openSequence(QString::fromStdString(gapSeq.string()));
+    QVERIFY(opened.wait(60000));
+    const Sequence* seq = w.sequenceView()->sequence();
+    QCOMPARE(seq->lidarTimeline().gaps, std::vector<std::size_t>{20});
+    bool gapLane = false;
+    for (const auto& lane : w.timeline()->lanes())
+      gapLane = gapLane || (lane.id == "lidar.gaps" && lane.instants.size() == 1);
+    QVERIFY(gapLane);
+    w.playback()->setCurrentFrame(19);
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 19, 10000);
+    QVERIFY(w.sequenceView()->lidarLayer()->pointCount() > 0);
+    w.actions()->action("play.next")->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 20, 10000);
+    QCOMPARE(w.sequenceView()->lidarLayer()->pointCount(), std::size_t(0));
+    QVERIFY(w.inspector()->value("Frame", "file").contains("gap"));
+    w.actions()->action("play.next")->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(w.sequenceView()->shownLidarFrame(), 21, 10000);
+    QCOMPARE(w.sequenceView()->lidarLayer()->pointCount(), seq->lidarFrame(21)->size());
     w.close();
   }
 
